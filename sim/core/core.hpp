@@ -1,0 +1,41 @@
+#pragma once
+// [SECTION] core: small value types shared by every sim module.
+// No module below sim/ includes anything heavier than the standard library from here.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+namespace je {
+
+struct Vec2 {
+  double x = 0, y = 0;
+  constexpr Vec2 operator+(Vec2 o) const { return {x + o.x, y + o.y}; }
+  constexpr Vec2 operator-(Vec2 o) const { return {x - o.x, y - o.y}; }
+  constexpr Vec2 operator*(double s) const { return {x * s, y * s}; }
+  constexpr Vec2& operator+=(Vec2 o) { x += o.x; y += o.y; return *this; }
+  constexpr double dot(Vec2 o) const { return x * o.x + y * o.y; }
+  constexpr double cross(Vec2 o) const { return x * o.y - y * o.x; }
+  double norm() const { return std::sqrt(x * x + y * y); }
+};
+
+// Thrown for bad input (scene files, overrides, CLI): the app maps it to exit code 2.
+// `where` is "file:line" when known, `key` the dotted key ("fluid.viscosity").
+struct InputError : std::runtime_error {
+  std::string where, key;
+  InputError(std::string where_, std::string key_, const std::string& msg)
+      : std::runtime_error(msg), where(std::move(where_)), key(std::move(key_)) {}
+};
+
+// Thrown when a run becomes numerically unstable: the app maps it to exit code 3.
+struct InstabilityError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Internal invariant (exit code 1). Use for programming errors, not user input.
+inline void ensure(bool ok, const char* what) {
+  if (!ok) throw std::logic_error(what);
+}
+
+}  // namespace je

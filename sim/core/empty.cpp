@@ -1,0 +1,1 @@
+// Placeholder translation unit for header-only modules.
