@@ -1,1 +1,112 @@
-int main() { return 0; }
+// jeterosion: command line. Subcommands are wired here; each lives in its own app/ file.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "app/commands.hpp"
+#include "app/run.hpp"
+#include "app/sweep.hpp"
+#include "sim/core/core.hpp"
+
+static const char* kExitCodes =
+    "Exit codes: 0 done; 1 internal error; 2 bad input or refused by preflight (nothing written); "
+    "3 numerical instability (diagnosis printed and in summary.json); 130 interrupted (Ctrl-C, outputs written).";
+
+int main(int argc, char** argv) {
+  CLI::App app{"jeterosion: 2D DEM-LBM simulator of erosion onset under an impinging jet.\n" + std::string(kExitCodes),
+               "jeterosion"};
+  app.set_version_flag("--version", std::string("jeterosion ") + JE_VERSION);
+  app.require_subcommand(1);
+  app.footer(kExitCodes);
+
+  je::app::RunOptions run;
+  auto* r = app.add_subcommand("run", "Run a scene; outputs go to --out (default out/<scene name>)");
+  r->add_option("scene", run.scene, "scene file (TOML, SI units)")->required();
+  r->add_option("--out", run.out, "output folder (refused if it exists and is not empty, unless --force)");
+  r->add_option("--set", run.overrides, "override a scene key: section.key=value (repeatable)");
+  r->add_option("--threads", run.threads, "OpenMP threads (default: all cores)");
+  r->add_flag("--force", run.force, "replace an existing output folder");
+  r->add_flag("--movie", run.movie, "assemble the frames into an MP4 with ffmpeg at the end");
+  r->add_flag("--quiet", run.quiet, "no progress or tables");
+  r->footer(kExitCodes);
+
+  je::app::RunOptions chk;
+  chk.check_only = true;
+  auto* c = app.add_subcommand("check", "Validate a scene and print the units table and step plan; run nothing");
+  c->add_option("scene", chk.scene, "scene file")->required();
+  c->add_option("--set", chk.overrides, "override a scene key: section.key=value (repeatable)");
+  c->footer(kExitCodes);
+
+  je::app::BenchOptions bench;
+  auto* b = app.add_subcommand("bench", "Measure memory bandwidth, LBM MLUPS, DEM grain-steps/s, coupled-scene cost");
+  b->add_option("--sizes", bench.sizes, "LBM box sizes (default 1000 2000)");
+  b->add_option("--seconds", bench.seconds, "seconds per measurement (default 1.5)");
+  b->add_option("--json", bench.json, "also write the results as JSON to this file");
+  b->add_flag("--quick", bench.quick, "small sizes, short runs (smoke test)");
+  b->add_option("--only", bench.only, "lbm | dem | coupled | all (default all)");
+
+  je::app::BedOptions bed;
+  auto* bd = app.add_subcommand("bed", "Build a random polydisperse bed by deposition and write a bed file");
+  bd->add_option("scene", bed.scene, "scene with a [grains] generated-bed block")->required();
+  bd->add_option("--out", bed.out, "bed file to write")->required();
+  bd->add_option("--set", bed.overrides, "override a scene key (repeatable)");
+  bd->add_option("--threads", bed.threads, "OpenMP threads");
+  bd->add_flag("--force", bed.force, "overwrite an existing bed file");
+
+  je::app::RenderOptions ren;
+  auto* rd = app.add_subcommand("render", "Re-render frames from a run's snapshots without simulating again");
+  rd->add_option("rundir", ren.rundir, "run folder with snapshots/")->required();
+  rd->add_option("--field", ren.fields, "field(s) to render: speed pressure vorticity (default: the run's frames)");
+  rd->add_option("--every", ren.every, "render every n-th snapshot (default 1)");
+  rd->add_option("--out", ren.out, "output folder for frames (default RUNDIR/frames)");
+
+  std::string movie_dir, movie_field = "speed";
+  auto* mv = app.add_subcommand("movie", "Assemble a run's frames into an MP4 (needs ffmpeg)");
+  mv->add_option("rundir", movie_dir, "run folder")->required();
+  mv->add_option("--field", movie_field, "field (default speed)");
+
+  je::app::SweepOptions sw;
+  auto* s = app.add_subcommand("sweep", "Run a parametric study (local processes or MPI ranks)");
+  s->add_option("study", sw.study_file, "study file (TOML)")->required();
+  s->add_option("--out", sw.out_dir, "study folder (default out/<study name>)");
+  s->add_option("--jobs", sw.jobs, "cases run in parallel (default 1)");
+  s->add_option("--threads", sw.threads_per_case, "OpenMP threads per case (default 1)");
+  s->add_flag("--force", sw.force, "start the study afresh (default: resume)");
+
+  je::app::TradeoffOptions tr;
+  auto* t = app.add_subcommand("tradeoff", "Accuracy versus time: error and cost of resolution, collision model, wall "
+                                           "scheme, precision and sub-cycling on benchmark flows");
+  t->add_option("--json", tr.json, "also write JSON");
+  t->add_option("--out", tr.out, "folder for the table and plot (default out/tradeoff)");
+  t->add_flag("--quick", tr.quick, "fewer, smaller cases");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int rc = app.exit(e);
+    return rc == 0 ? 0 : je::app::kBadInput;
+  }
+  try {
+    if (*r) return je::app::run_main(run);
+    if (*c) return je::app::run_main(chk);
+    if (*b) return je::app::bench_main(bench);
+    if (*bd) return je::app::bed_main(bed);
+    if (*rd) return je::app::render_main(ren);
+    if (*mv) return je::app::movie_main(movie_dir, movie_field);
+    if (*s) {
+      if (sw.exe.empty()) sw.exe = "/proc/self/exe";
+      return je::app::sweep_main(sw);
+    }
+    if (*t) return je::app::tradeoff_main(tr);
+  } catch (const je::InputError& e) {
+    je::app::print_input_error(e);
+    return je::app::kBadInput;
+  } catch (const je::InstabilityError& e) {
+    std::fprintf(stderr, "error: numerical instability: %s\n", e.what());
+    return je::app::kUnstable;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "internal error: %s\n", e.what());
+    return je::app::kInternal;
+  }
+  return 0;
+}

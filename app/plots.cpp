@@ -1,0 +1,236 @@
+#include "app/plots.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "render/plot.hpp"
+#include "sim/simulation/simulation.hpp"
+
+namespace je::app {
+
+namespace {
+using render::Figure;
+using render::Plot;
+using render::PlotSeries;
+
+PlotSeries line(std::string name, std::vector<double> x, std::vector<double> y, std::uint32_t rgb,
+                PlotSeries::Style st = PlotSeries::Line, PlotSeries::Marker m = PlotSeries::Circle) {
+  PlotSeries s;
+  s.name = std::move(name);
+  s.x = std::move(x);
+  s.y = std::move(y);
+  s.rgb = rgb;
+  s.style = st;
+  s.marker = m;
+  return s;
+}
+
+// keep finite pairs only (log axes and NaN gaps)
+PlotSeries finite(PlotSeries s, bool positive = false) {
+  PlotSeries o = s;
+  o.x.clear();
+  o.y.clear();
+  for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
+    if (std::isfinite(s.x[i]) && std::isfinite(s.y[i]) && (!positive || (s.x[i] > 0 && s.y[i] > 0))) {
+      o.x.push_back(s.x[i]);
+      o.y.push_back(s.y[i]);
+    }
+  return o;
+}
+}  // namespace
+
+void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_seconds) {
+  auto tables = sim.result_tables();
+  const auto& spec = sim.spec();
+  // ---- per-stage time breakdown (any run) ----
+  {
+    Plot p;
+    p.title = "Time per stage: " + spec.name;
+    p.xlabel = "stage";
+    p.ylabel = "wall time (s)";
+    PlotSeries bars;
+    bars.style = PlotSeries::Bars;
+    bars.rgb = 0x4c72b0;
+    int k = 0;
+    for (auto& st : sim.plan().stages()) {
+      p.categories.push_back(st.name);
+      bars.x.push_back(k++);
+      bars.y.push_back(st.seconds);
+    }
+    p.categories.push_back("output.frames");
+    bars.x.push_back(k);
+    bars.y.push_back(frame_seconds);
+    p.series.push_back(bars);
+    p.legend = false;
+    Figure f;
+    f.panels.push_back(p);
+    f.w = 1200;
+    f.h = 600;
+    render::save_figure(f, out + "/plots/time_breakdown.png");
+  }
+  // ---- free jet: Figs. 3, 4, 5 ----
+  if (tables.count("centreline") && tables.count("profiles")) {
+    auto& c = tables.at("centreline");
+    Plot p;
+    p.title = "Free jet centreline velocity (paper Fig. 3)";
+    p.xlabel = "distance from the nozzle h (m)";
+    p.ylabel = "centreline velocity u_m (m/s)";
+    p.logx = p.logy = true;
+    p.series.push_back(finite(line("simulation", c.column("h_m"), c.column("u_m_m_per_s"), 0x000000), true));
+    p.series.push_back(finite(line("2D uniform, eq. (3)", c.column("h_m"), c.column("u_eq3_m_per_s"), 0x2ca02c,
+                                   PlotSeries::Markers, PlotSeries::Triangle), true));
+    p.series.push_back(finite(line("2D Poiseuille, eq. (2)", c.column("h_m"), c.column("u_eq2_m_per_s"), 0x1f77b4,
+                                   PlotSeries::Markers, PlotSeries::Square), true));
+    p.series.push_back(finite(line("3D round, eq. (4)", c.column("h_m"), c.column("u_eq4_m_per_s"), 0xd62728,
+                                   PlotSeries::Markers, PlotSeries::Circle), true));
+    // thin the marker series for legibility
+    for (std::size_t k = 1; k < p.series.size(); ++k) {
+      auto& s = p.series[k];
+      PlotSeries t = s;
+      t.x.clear();
+      t.y.clear();
+      for (std::size_t i = 0; i < s.x.size(); i += std::max<std::size_t>(1, s.x.size() / 25)) {
+        t.x.push_back(s.x[i]);
+        t.y.push_back(s.y[i]);
+      }
+      s = t;
+    }
+    Figure f;
+    f.panels.push_back(p);
+    render::save_figure(f, out + "/plots/free_jet_centreline.png");
+
+    auto& pr = tables.at("profiles");
+    Plot q;
+    q.title = "Free jet velocity profiles at several heights (paper Fig. 4)";
+    q.xlabel = "x - x_axis (m)";
+    q.ylabel = "velocity magnitude (m/s)";
+    const std::uint32_t colours[] = {0x1f77b4, 0xff7f0e, 0x2ca02c, 0xd62728, 0x9467bd, 0x8c564b, 0xe377c2};
+    int k = 0;
+    for (auto& col : pr.columns())
+      if (col != "x_minus_axis_m") {
+        std::string label = col.substr(7);  // "h_0.01_m_m_per_s"
+        label = "h = " + label.substr(0, label.find("_m_m_per_s")) + " m";
+        q.series.push_back(line(label, pr.column("x_minus_axis_m"), pr.column(col), colours[k++ % 7]));
+      }
+    Figure g;
+    g.panels.push_back(q);
+    render::save_figure(g, out + "/plots/free_jet_profiles.png");
+  }
+  if (tables.count("collapse")) {
+    auto& c = tables.at("collapse");
+    Plot p;
+    p.title = "Normalised profiles collapse onto sech^2 (paper Fig. 5)";
+    p.xlabel = "y / b_u (-)";
+    p.ylabel = "u / u_m (-)";
+    p.series.push_back(line("simulation (all heights)", c.column("y_over_b_half"), c.column("u_over_u_m"), 0x1f77b4,
+                            PlotSeries::Markers, PlotSeries::Circle));
+    std::vector<double> ex, ey;
+    for (double e = -3; e <= 3.0001; e += 0.05) {
+      ex.push_back(e);
+      double ch = std::cosh(0.8814 * e);
+      ey.push_back(1 / (ch * ch));
+    }
+    p.series.push_back(line("Bickley sech^2(0.8814 y/b_u)", ex, ey, 0xd62728));
+    Figure f;
+    f.panels.push_back(p);
+    render::save_figure(f, out + "/plots/free_jet_collapse.png");
+  }
+  // ---- jet on a fixed bed: Figs. 7, 8, 9 ----
+  if (tables.count("impinging_centreline")) {
+    auto& c = tables.at("impinging_centreline");
+    Plot p;
+    p.title = "Impinging jet centreline velocity (paper Fig. 7)";
+    p.xlabel = "h / H (-)";
+    p.ylabel = "centreline velocity (m/s)";
+    p.series.push_back(finite(line("simulation", c.column("h_over_H"), c.column("u_m_per_s"), 0x000000)));
+    p.series.push_back(finite(line("Beltaos & Rajaratnam, eq. (6)", c.column("h_over_H"), c.column("u_eq6_m_per_s"),
+                                   0x000000, PlotSeries::Markers, PlotSeries::Cross)));
+    Figure f;
+    f.panels.push_back(p);
+    render::save_figure(f, out + "/plots/impinging_centreline.png");
+  }
+  if (tables.count("surface_profiles")) {
+    auto& sp = tables.at("surface_profiles");
+    Plot top;
+    top.title = "Profiles just above the granular surface (paper Fig. 8)";
+    top.xlabel = "x / H (-)";
+    top.ylabel = "speed (m/s), pressure / 100 (Pa), shear x 10 (Pa)";
+    auto xs = sp.column("x_over_H");
+    auto pr = sp.column("pressure_Pa");
+    auto sh = sp.column("shear_stress_Pa");
+    for (auto& v : pr) v /= 100;
+    for (auto& v : sh) v *= 10;
+    top.series.push_back(finite(line("velocity (m/s)", xs, sp.column("speed_m_per_s"), 0x000000)));
+    top.series.push_back(finite(line("pressure / 100 (Pa)", xs, pr, 0xd62728, PlotSeries::Dashed)));
+    top.series.push_back(finite(line("shear stress x 10 (Pa)", xs, sh, 0x1f77b4, PlotSeries::LineMarkers,
+                                     PlotSeries::Circle)));
+    top.vlines = {-1, 1};
+    top.xmin = -2;
+    top.xmax = 2;
+    Plot bottom;
+    bottom.title = "Surface elevation; prominent grains in (-H, H) circled";
+    bottom.xlabel = "x / H (-)";
+    bottom.ylabel = "surface elevation (m)";
+    bottom.xmin = -2;
+    bottom.xmax = 2;
+    if (tables.count("surface_elevation_fixed")) {
+      auto& se = tables.at("surface_elevation_fixed");
+      bottom.series.push_back(finite(line("surface", se.column("x_over_H"), se.column("surface_elevation_m"), 0x555555)));
+    }
+    if (tables.count("surface_grains_fixed")) {
+      auto& sg = tables.at("surface_grains_fixed");
+      auto gx = sg.column("x_m"), top_m = sg.column("top_m"), prom = sg.column("prominent");
+      const double H = spec.analysis.jet_height > 0 ? spec.analysis.jet_height : spec.ly;
+      const double axis = spec.inlets.empty() ? spec.lx / 2 : spec.inlets[0].center;
+      for (std::size_t i = 0; i < gx.size(); ++i)
+        if (prom[i] > 0.5) bottom.circles.push_back({(gx[i] - axis) / H, top_m[i]});
+    }
+    bottom.vlines = {-1, 1};
+    Figure f;
+    f.panels = {top, bottom};
+    f.h = 900;
+    render::save_figure(f, out + "/plots/surface_profiles.png");
+  }
+  if (tables.count("grain_hot_spots")) {
+    auto& g = tables.at("grain_hot_spots");
+    Plot top;
+    top.title = "Per surface grain: largest pressure gradient and shear stress around it (paper Fig. 9)";
+    top.xlabel = "x / H (-)";
+    top.ylabel = "grad p / 1000 (Pa/m), shear (Pa)";
+    auto gp = g.column("max_pressure_gradient_Pa_per_m");
+    for (auto& v : gp) v /= 1000;
+    top.series.push_back(finite(line("max pressure gradient / 1000 (Pa/m)", g.column("x_over_H"), gp, 0xd62728,
+                                     PlotSeries::Markers, PlotSeries::Square)));
+    top.series.push_back(finite(line("max shear stress (Pa)", g.column("x_over_H"), g.column("max_shear_stress_Pa"),
+                                     0x000000, PlotSeries::Markers, PlotSeries::Cross)));
+    top.xmin = -2;
+    top.xmax = 2;
+    Plot bottom;
+    bottom.title = "Integrated hydraulic force on each surface grain (momentum exchange)";
+    bottom.xlabel = "x / H (-)";
+    bottom.ylabel = "|F| (N/m)";
+    bottom.series.push_back(finite(line("hydraulic force (N/m)", g.column("x_over_H"), g.column("hydraulic_force_N_per_m"),
+                                        0x1f77b4, PlotSeries::Markers, PlotSeries::Diamond)));
+    bottom.xmin = -2;
+    bottom.xmax = 2;
+    Figure f;
+    f.panels = {top, bottom};
+    f.h = 900;
+    render::save_figure(f, out + "/plots/grain_hot_spots.png");
+  }
+  // ---- grains: energy and overlap ----
+  auto series = sim.series();
+  if (series.count("energy")) {
+    auto& e = series.at("energy");
+    Plot p;
+    p.title = "Grain kinetic energy";
+    p.xlabel = "t (s)";
+    p.ylabel = "kinetic energy (J/m)";
+    p.series.push_back(finite(line("kinetic energy", e.column("t_s"), e.column("kinetic_energy_J_per_m"), 0x1f77b4)));
+    Figure f;
+    f.panels.push_back(p);
+    render::save_figure(f, out + "/plots/grain_energy.png");
+  }
+}
+
+}  // namespace je::app

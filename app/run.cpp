@@ -1,0 +1,422 @@
+// `jeterosion run` and `jeterosion check`.
+// [SECTION] Output folder  [SECTION] Progress  [SECTION] Frames  [SECTION] Summary  [SECTION] main loop
+#include "app/run.hpp"
+
+#include <omp.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include "app/plots.hpp"
+#include "render/colour_range.hpp"
+#include "render/frame_renderer.hpp"
+#include "render/movie.hpp"
+#include "render/png.hpp"
+#include "sim/io/files.hpp"
+#include "sim/io/json.hpp"
+#include "sim/io/snapshot.hpp"
+#include "sim/io/vtk.hpp"
+#include "sim/scene/parse.hpp"
+#include "sim/simulation/simulation.hpp"
+
+namespace fs = std::filesystem;
+
+namespace je::app {
+
+namespace {
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_sigint(int) { g_interrupted = true; }
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] Output folder: an existing non-empty folder is refused unless --force, so two
+// runs never mix silently. With --force the old contents are removed first.
+// ---------------------------------------------------------------------------------------
+void prepare_out(const std::string& dir, bool force) {
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_empty(dir, ec)) {
+    if (!force)
+      throw InputError(dir, "--out", "output folder '" + dir + "' exists and is not empty; pass --force to replace it "
+                                     "or choose another with --out");
+    fs::remove_all(dir, ec);
+    if (ec) throw std::runtime_error("cannot clear '" + dir + "': " + ec.message());
+  }
+  for (const char* sub : {"", "series", "frames", "plots", "snapshots"}) fs::create_directories(fs::path(dir) / sub);
+}
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] Progress: a bar on a terminal, one plain line every few seconds otherwise.
+// ---------------------------------------------------------------------------------------
+struct Progress {
+  bool tty = isatty(2);
+  bool quiet = false;
+  double t_start = now_s(), last = 0;
+  void update(const sim::Simulation& s, bool final = false) {
+    if (quiet) return;
+    double now = now_s(), el = now - t_start;
+    if (!final && now - last < (tty ? 0.25 : 5.0)) return;
+    last = now;
+    double frac = std::min(1.0, s.time() / s.spec().duration);
+    double sps = el > 0 ? s.steps() / el : 0, mlups = sps * double(s.cells()) * 1e-6;
+    double eta = frac > 0 ? el * (1 - frac) / frac : 0;
+    if (tty) {
+      int w = 30, k = int(frac * w);
+      std::fprintf(stderr, "\r  [%.*s%*s] %5.1f%%  t = %.4g s  %.0f steps/s  %.1f MLUPS  ETA %.0f s   ", k,
+                   "##############################", w - k, "", 100 * frac, s.time(), sps, mlups, eta);
+      if (final) std::fprintf(stderr, "\n");
+    } else {
+      std::fprintf(stderr, "  t = %.4g / %.4g s (%.1f%%), step %llu, %.0f steps/s, %.1f MLUPS, ETA %.0f s\n", s.time(),
+                   s.spec().duration, 100 * frac, (unsigned long long)s.steps(), sps, mlups, eta);
+    }
+  }
+};
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] Frames: fixed colour range per run (from the scene's physics scales, so a movie
+// does not flicker and the first, still frame does not set a zero range).
+// ---------------------------------------------------------------------------------------
+struct FrameWriter {
+  std::unique_ptr<render::FrameRenderer> r;
+  std::map<std::string, render::ColourRange> range;
+  int index = 0;
+  double seconds = 0, png_seconds = 0;
+
+  render::ColourRange physical_range(const scene::SceneSpec& s, const std::string& f, const sim::Simulation& sim) {
+    double u = 0, b = s.dx * 10;
+    for (auto& in : s.inlets) {
+      u = std::max(u, in.max_over(s.duration));
+      b = in.width;
+    }
+    if (u <= 0) u = std::max(std::abs(s.fluid.initial_velocity), 1e-3);
+    if (f == "speed") return {0.f, float(1.05 * u)};
+    if (f == "pressure") return {float(-0.5 * s.fluid.density * u * u), float(0.5 * s.fluid.density * u * u)};
+    return {float(-2 * u / b), float(2 * u / b)};  // vorticity: shear layer u / (b/2)
+  }
+
+  void write(sim::Simulation& sim, const std::string& dir, const std::string& prefix = "") {
+    const auto& s = sim.spec();
+    if (s.output.frames.empty()) return;
+    double t0 = now_s();
+    if (!r) r = std::make_unique<render::FrameRenderer>(s.output.frame_width, s.output.frame_height);
+    FrameView v = sim.view();
+    for (auto& f : s.output.frames) {
+      if (!range.count(f)) range[f] = physical_range(s, f, sim);
+      render::FrameStyle st;
+      st.field = f;
+      st.lo = range[f].lo;
+      st.hi = range[f].hi;
+      st.arrows = s.output.arrows && f == "speed";
+      render::Image img = r->render(v, st);
+      char name[256];
+      if (prefix.empty())
+        std::snprintf(name, sizeof name, "%s/frames/%s_%05d.png", dir.c_str(), f.c_str(), index);
+      else
+        std::snprintf(name, sizeof name, "%s/frames/%s%s.png", dir.c_str(), prefix.c_str(), f.c_str());
+      double tp = now_s();
+      render::write_png(name, img, 1);
+      png_seconds += now_s() - tp;
+    }
+    if (prefix.empty()) ++index;
+    seconds += now_s() - t0;
+  }
+};
+
+io::Json units_json(const units::Preflight& p) {
+  io::Json j = io::Json::object();
+  for (auto& r : p.rows) {
+    io::Json e = io::Json::object();
+    e["value"] = r.value;
+    e["unit"] = r.unit;
+    e["label"] = r.label;
+    j[r.key] = e;
+  }
+  return j;
+}
+
+io::Json scene_echo(const scene::SceneSpec& s) {
+  io::Json j = io::Json::object();
+  j["file"] = s.file;
+  j["name"] = s.name;
+  j["effects"] = s.effects.names();
+  j["duration_s"] = s.duration;
+  j["seed"] = double(s.seed);
+  j["domain_size_m"] = std::vector<double>{s.lx, s.ly};
+  j["dx_m"] = s.dx;
+  if (s.has(scene::Effect::Fluid)) {
+    j["fluid"]["density_kg_per_m3"] = s.fluid.density;
+    j["fluid"]["viscosity_m2_per_s"] = s.fluid.viscosity;
+    j["fluid"]["collision"] = scene::name_of(s.fluid.collision);
+    j["fluid"]["lattice_speed_m_per_s"] = s.fluid.lattice_speed;
+    j["fluid"]["precision"] = scene::name_of(s.fluid.precision);
+    io::Json b = io::Json::object();
+    for (int i = 0; i < 4; ++i) b[scene::name_of(scene::Side(i))] = scene::name_of(s.sides[i]);
+    j["boundary"] = b;
+    io::Json ins = io::Json::array();
+    for (auto& in : s.inlets) {
+      io::Json e = io::Json::object();
+      e["side"] = scene::name_of(in.side);
+      e["center_m"] = in.center;
+      e["width_m"] = in.width;
+      e["profile"] = scene::name_of(in.profile);
+      e["velocity_m_per_s"] = in.velocity;
+      e["ramp_m_per_s2"] = in.ramp;
+      e["ramp_start_s"] = in.ramp_start;
+      ins.push_back(e);
+    }
+    j["inlets"] = ins;
+  }
+  if (s.has(scene::Effect::Grains) || s.has(scene::Effect::Obstacles)) {
+    j["grains"]["density_kg_per_m3"] = s.grains.density;
+    j["grains"]["kn_N_per_m_per_m"] = s.grains.contact.kn;
+    j["grains"]["ks_N_s_per_m_per_m"] = s.grains.contact.ks;
+    j["grains"]["friction"] = s.grains.contact.friction;
+    j["grains"]["rolling_friction"] = s.grains.contact.rolling_friction;
+    j["grains"]["hydraulic_radius_factor"] = s.grains.hydraulic_radius_factor;
+  }
+  if (s.has(scene::Effect::Coupling)) {
+    j["coupling"]["wall"] = scene::name_of(s.coupling.wall);
+    j["coupling"]["max_subcycles"] = s.coupling.max_subcycles;
+  }
+  j["overrides"] = s.overrides;
+  return j;
+}
+
+io::Json plan_json(const sim::StepPlan& plan, double wall) {
+  io::Json a = io::Json::array();
+  double total = plan.total_seconds();
+  for (auto& st : plan.stages()) {
+    io::Json e = io::Json::object();
+    e["stage"] = st.name;
+    std::vector<std::string> needs;
+    for (auto n : st.needs) needs.emplace_back(scene::kEffectNames[int(n)]);
+    e["needs"] = needs;
+    e["subcycled"] = st.repeat_block != 0;
+    e["calls"] = double(st.calls);
+    e["seconds"] = st.seconds;
+    e["share"] = total > 0 ? st.seconds / total : 0.0;
+    a.push_back(e);
+  }
+  (void)wall;
+  return a;
+}
+
+void print_plan(const sim::Simulation& sim) {
+  std::fprintf(stderr, "step plan (effects: %s; DEM sub-cycles per LBM step: %d)\n", sim.spec().effects.joined().c_str(),
+               sim.plan().subcycles());
+  for (auto& st : sim.plan().stages()) std::fprintf(stderr, "  %s%s\n", st.name.c_str(), st.repeat_block ? "  (x n_sub)" : "");
+}
+
+void print_breakdown(const sim::Simulation& sim, double frames_s, double wall) {
+  std::fprintf(stderr, "time per stage (wall %.2f s)\n", wall);
+  for (auto& st : sim.plan().stages())
+    std::fprintf(stderr, "  %-24s %9.3f s  %5.1f %%\n", st.name.c_str(), st.seconds, wall > 0 ? 100 * st.seconds / wall : 0);
+  std::fprintf(stderr, "  %-24s %9.3f s  %5.1f %%\n", "output.frames", frames_s, wall > 0 ? 100 * frames_s / wall : 0);
+}
+
+}  // namespace
+
+void print_input_error(const std::exception& e) {
+  if (auto* ie = dynamic_cast<const InputError*>(&e))
+    std::fprintf(stderr, "error: %s: %s%s%s\n", ie->where.c_str(), ie->key.empty() ? "" : ie->key.c_str(),
+                 ie->key.empty() ? "" : ": ", ie->what());
+  else
+    std::fprintf(stderr, "error: %s\n", e.what());
+}
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] main loop
+// ---------------------------------------------------------------------------------------
+int run_main(const RunOptions& o) {
+  if (o.threads > 0) omp_set_num_threads(o.threads);
+  std::unique_ptr<sim::Simulation> sim;
+  std::string out;
+  try {
+    auto spec = scene::load_scene(o.scene, o.overrides);
+    if (spec.output.frames.size() && !spec.has(scene::Effect::Fluid))
+      throw InputError(o.scene, "output.frames", "frames need effect \"fluid\"");
+    sim = std::make_unique<sim::Simulation>(spec);
+    out = o.out.empty() ? "out/" + spec.name : o.out;
+    if (!o.quiet || o.check_only) {
+      std::fprintf(stderr, "scene %s (%s)\n", spec.name.c_str(), o.scene.c_str());
+      std::fprintf(stderr, "%s", units::format_table(sim->units()).c_str());
+      for (auto& w : sim->warnings())
+        if (std::find(sim->units().warnings.begin(), sim->units().warnings.end(), w) == sim->units().warnings.end())
+          std::fprintf(stderr, "  warning: %s\n", w.c_str());
+      print_plan(*sim);
+      std::fprintf(stderr, "memory by module:");
+      for (auto& [k, v] : sim->bytes_by_module()) std::fprintf(stderr, " %s %.1f MB", k.c_str(), v * 1e-6);
+      std::fprintf(stderr, "\n");
+    }
+    if (o.check_only) {
+      std::fprintf(stderr, "check: scene is valid; nothing was run or written\n");
+      return kOk;
+    }
+    prepare_out(out, o.force);
+  } catch (const InputError& e) {
+    print_input_error(e);
+    return kBadInput;
+  }
+
+  std::signal(SIGINT, on_sigint);
+  std::signal(SIGTERM, on_sigint);
+  Progress prog;
+  prog.quiet = o.quiet;
+  FrameWriter frames;
+  const auto& spec = sim->spec();
+  const double every = spec.output.every > 0 ? spec.output.every : spec.duration;
+  double next_out = 0;
+  std::string status = "done";
+  std::string diagnosis;
+  int code = kOk;
+  bool have_last_good = false;  // snapshots/last_good.jesnap: the last state that passed the guards
+  double last_good_time = -1;
+  const double t0 = now_s();
+  auto output = [&]() {
+    sim->sample_series();
+    frames.write(*sim, out);
+    if (spec.output.snapshots || spec.output.vtk) {
+      FrameView v = sim->view();
+      char name[256];
+      if (spec.output.snapshots) {
+        std::snprintf(name, sizeof name, "%s/snapshots/snap_%05d.jesnap", out.c_str(), frames.index);
+        io::write_snapshot(name, v);
+      }
+      if (spec.output.vtk && spec.has(scene::Effect::Fluid)) {
+        std::snprintf(name, sizeof name, "%s/snapshots/fluid_%05d.vti", out.c_str(), frames.index);
+        io::write_vti(name, v);
+        std::snprintf(name, sizeof name, "%s/snapshots/grains_%05d.vtp", out.c_str(), frames.index);
+        io::write_vtp(name, v);
+      }
+      if (spec.output.frames.empty()) ++frames.index;
+    }
+  };
+  try {
+    output();
+    next_out = every;
+    while (!sim->finished()) {
+      if (g_interrupted) {
+        status = "interrupted";
+        code = kInterrupted;
+        break;
+      }
+      sim->step();
+      if (sim->time() >= next_out - 0.5 * sim->dt()) {
+        output();
+        next_out += every;
+        if (spec.has(scene::Effect::Fluid) && sim->time() - last_good_time > 0.1 * spec.duration) {
+          sim->check_health();
+          io::write_snapshot(out + "/snapshots/last_good.jesnap", sim->view());
+          have_last_good = true;
+          last_good_time = sim->time();
+        }
+      }
+      prog.update(*sim);
+    }
+    sim->check_health();
+  } catch (const InstabilityError& e) {
+    status = "unstable";
+    diagnosis = e.what();
+    code = kUnstable;
+    std::fprintf(stderr, "\nerror: numerical instability: %s\n", e.what());
+    if (have_last_good) {
+      auto last_good = io::Snapshot::read(out + "/snapshots/last_good.jesnap");
+      if (!spec.output.frames.empty()) {
+        render::FrameRenderer r(spec.output.frame_width, spec.output.frame_height);
+        for (auto& f : spec.output.frames) {
+          render::FrameStyle st;
+          st.field = f;
+          st.lo = frames.range.count(f) ? frames.range[f].lo : 0;
+          st.hi = frames.range.count(f) ? frames.range[f].hi : 0;
+          render::write_png(out + "/frames/last_good_" + f + ".png", r.render(last_good.view(), st), 1);
+        }
+      }
+      std::fprintf(stderr, "  last good state (t = %.6g s) written to %s/snapshots/last_good.jesnap\n", last_good_time,
+                   out.c_str());
+    }
+  }
+  prog.update(*sim, true);
+  const double wall = now_s() - t0;
+
+  // ---- summary: everything the run has, also after Ctrl-C or an instability ----
+  io::Json summary = io::Json::object();
+  summary["jeterosion_version"] = JE_VERSION;
+  summary["status"] = status;
+  summary["exit_code"] = code;
+  if (!diagnosis.empty()) summary["diagnosis"] = diagnosis;
+  summary["scene"] = scene_echo(spec);
+  summary["units"] = units_json(sim->units());
+  summary["warnings"] = sim->warnings();
+  summary["plan"] = plan_json(sim->plan(), wall);
+  summary["subcycles"] = sim->plan().subcycles();
+  io::Json timing = io::Json::object();
+  timing["wall_s"] = wall;
+  timing["stages_s"] = sim->plan().total_seconds();
+  timing["frames_s"] = frames.seconds;
+  timing["png_s"] = frames.png_seconds;
+  timing["frames_share"] = wall > 0 ? frames.seconds / wall : 0.0;
+  timing["steps"] = double(sim->steps());
+  timing["threads"] = omp_get_max_threads();
+  timing["mlups"] = wall > 0 ? double(sim->steps()) * double(sim->cells()) / wall * 1e-6 : 0.0;
+  summary["timing"] = timing;
+  io::Json mem = io::Json::object();
+  std::size_t total = 0;
+  for (auto& [k, v] : sim->bytes_by_module()) {
+    mem[k] = double(v);
+    total += v;
+  }
+  mem["total"] = double(total);
+  if (sim->cells()) mem["bytes_per_cell"] = double(total) / double(sim->cells());
+  summary["memory_bytes"] = mem;
+  summary["simulated_time_s"] = sim->time();
+  if (code != kUnstable) {
+    try {
+      summary["results"] = sim->results();
+    } catch (const std::exception& e) {
+      summary["results_error"] = e.what();
+    }
+  }
+  for (auto& [name, table] : sim->series()) table.save(out + "/series/" + name + ".csv");
+  for (auto& [name, table] : sim->result_tables()) table.save(out + "/series/" + name + ".csv");
+  io::write_file_atomic(out + "/summary.json", summary.dump());
+  // flat scalar results for studies
+  std::string tsv = "status\t" + status + "\nexit_code\t" + std::to_string(code) + "\n";
+  char b[128];
+  std::snprintf(b, sizeof b, "wall_time_s\t%.6g\nsteps\t%llu\nsimulated_time_s\t%.9g\n", wall,
+                (unsigned long long)sim->steps(), sim->time());
+  tsv += b;
+  for (auto& [k, v] : sim->scalars()) {
+    std::snprintf(b, sizeof b, "\t%.9g\n", v);
+    tsv += k + b;
+  }
+  io::write_file_atomic(out + "/results.tsv", tsv);
+  if (code != kUnstable) {
+    if (!spec.output.frames.empty()) frames.write(*sim, out, "final_");
+    try {
+      write_run_plots(out, *sim, frames.seconds);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "warning: plots not written: %s\n", e.what());
+    }
+  }
+  if (!o.quiet) print_breakdown(*sim, frames.seconds, wall);
+  if (o.movie && !spec.output.frames.empty()) {
+    std::string msg;
+    int rc = render::make_movie(out + "/frames", spec.output.frames[0], out + "/" + spec.output.frames[0] + ".mp4", 20, &msg);
+    std::fprintf(stderr, "%s\n", msg.c_str());
+    (void)rc;
+  }
+  std::fprintf(stderr, "%s: %s (%.2f s wall, %llu steps); outputs in %s/\n", spec.name.c_str(), status.c_str(), wall,
+               (unsigned long long)sim->steps(), out.c_str());
+  return code;
+}
+
+}  // namespace je::app

@@ -1,0 +1,347 @@
+// Study aggregation (summary.csv) and the two study figures (paper Figs. 10 and 11).
+// [SECTION] Statistics  [SECTION] summary.csv  [SECTION] Figures
+#include "app/study_plots.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <map>
+
+#include "render/plot.hpp"
+
+namespace je::app {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double to_number(const std::string& s) {
+  if (s.empty()) return kNaN;
+  char* end = nullptr;
+  double v = std::strtod(s.c_str(), &end);
+  while (end && (*end == ' ' || *end == '\t')) ++end;
+  return (end && *end == '\0') ? v : kNaN;
+}
+
+std::string fmt(double v) {
+  if (!std::isfinite(v)) return "nan";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
+
+std::string with_unit(const std::string& name, const std::string& key) {
+  std::string u = unit_of(key);
+  return u.empty() ? name : name + " (" + u + ")";
+}
+}  // namespace
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] Statistics
+// ---------------------------------------------------------------------------------------
+MeanSd mean_sd(const std::vector<double>& v) {
+  MeanSd r;
+  double sum = 0;
+  for (double x : v)
+    if (std::isfinite(x)) { sum += x; ++r.n; }
+  r.mean = r.n ? sum / r.n : kNaN;
+  if (r.n < 2) {
+    r.sd = kNaN;
+    return r;
+  }
+  double ss = 0;  // two-pass: no cancellation for velocities ~0.6 m/s with sd ~0.01
+  for (double x : v)
+    if (std::isfinite(x)) ss += (x - r.mean) * (x - r.mean);
+  r.sd = std::sqrt(ss / (r.n - 1));
+  return r;
+}
+
+std::string unit_of(const std::string& key) {
+  static const std::map<std::string, std::string> known = {
+      {"grains.mean_diameter", "m"}, {"grains.bed_height", "m"},     {"grains.density", "kg/m^3"},
+      {"grains.kn", "N/m"},          {"grains.ks", "N/m"},           {"grains.friction", "-"},
+      {"grains.restitution", "-"},   {"grains.polydispersity", "-"}, {"grains.rolling_friction", "-"},
+      {"fluid.viscosity", "m^2/s"},  {"fluid.density", "kg/m^3"},    {"fluid.lattice_speed", "m/s"},
+      {"domain.dx", "m"},            {"scene.duration", "s"},        {"scene.seed", "-"},
+      {"inlet.velocity", "m/s"},     {"inlet.width", "m"},           {"inlet.ramp", "m/s^2"},
+      {"onset.threshold", "-"},      {"onset.moved", "-"},           {"onset.grain_id", "-"},
+      {"onset.x_over_H", "-"},       {"free_jet.exponent", "-"},     {"steps", "-"}};
+  auto it = known.find(key);
+  if (it != known.end()) return it->second;
+  auto ends = [&](const char* s) {
+    std::string suf(s);
+    return key.size() > suf.size() && key.compare(key.size() - suf.size(), suf.size(), suf) == 0;
+  };
+  if (ends("_m_per_s")) return "m/s";
+  if (ends("_over_H") || ends("_over_D") || ends("_over_b")) return "-";
+  if (ends("_Pa")) return "Pa";
+  if (ends("_N_per_m")) return "N/m";
+  if (ends("_s")) return "s";
+  if (ends("_m")) return "m";
+  return "";
+}
+
+std::vector<GroupStats> aggregate(const Study& s, const CsvTable& t) {
+  std::vector<int> gcol;
+  for (auto& k : s.group_by) gcol.push_back(t.column(k));
+  const int st = t.column("status"), mc = t.column(s.metric), xc = t.column("onset.x_over_H");
+  std::vector<GroupStats> groups;
+  std::vector<std::vector<double>> metric, xh;
+  for (auto& r : t.rows) {
+    std::vector<std::string> key;
+    for (int c : gcol) key.push_back(c >= 0 ? r[std::size_t(c)] : "");
+    auto it = std::find_if(groups.begin(), groups.end(), [&](auto& g) { return g.values == key; });
+    std::size_t gi = std::size_t(it - groups.begin());
+    if (it == groups.end()) {
+      groups.push_back({key, 0, 0, {}, {}});
+      metric.emplace_back();
+      xh.emplace_back();
+    }
+    auto& g = groups[gi];
+    ++g.cases;
+    if (st < 0 || r[std::size_t(st)] != "ok") continue;
+    ++g.ok;
+    metric[gi].push_back(mc >= 0 ? to_number(r[std::size_t(mc)]) : kNaN);
+    xh[gi].push_back(xc >= 0 ? to_number(r[std::size_t(xc)]) : kNaN);
+  }
+  for (std::size_t i = 0; i < groups.size(); ++i) {
+    groups[i].metric = mean_sd(metric[i]);
+    groups[i].x_over_h = mean_sd(xh[i]);
+  }
+  return groups;
+}
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] summary.csv
+// ---------------------------------------------------------------------------------------
+void write_summary_csv(const std::string& path, const Study& s, const std::vector<GroupStats>& groups) {
+  CsvTable t;
+  for (auto& k : s.group_by) t.header.push_back(with_unit(k, k));
+  for (const char* h : {"cases", "ok"}) t.header.push_back(h);
+  t.header.push_back(s.metric + " n");
+  t.header.push_back(with_unit(s.metric + " mean", s.metric));
+  t.header.push_back(with_unit(s.metric + " sd", s.metric));
+  t.header.push_back("onset.x_over_H n");
+  t.header.push_back("onset.x_over_H mean (-)");
+  t.header.push_back("onset.x_over_H sd (-)");
+  for (auto& g : groups) {
+    std::vector<std::string> r = g.values;
+    r.push_back(std::to_string(g.cases));
+    r.push_back(std::to_string(g.ok));
+    r.push_back(std::to_string(g.metric.n));
+    r.push_back(fmt(g.metric.mean));
+    r.push_back(fmt(g.metric.sd));
+    r.push_back(std::to_string(g.x_over_h.n));
+    r.push_back(fmt(g.x_over_h.mean));
+    r.push_back(fmt(g.x_over_h.sd));
+    t.rows.push_back(std::move(r));
+  }
+  write_csv_atomic(path, t);
+}
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] Figures
+// ---------------------------------------------------------------------------------------
+namespace {
+const std::uint32_t kPalette[] = {0x1f77b4, 0xd62728, 0x2ca02c, 0xff7f0e, 0x9467bd, 0x8c564b, 0xe377c2, 0x17becf};
+const render::PlotSeries::Marker kMarkers[] = {render::PlotSeries::Square, render::PlotSeries::Triangle,
+                                               render::PlotSeries::Circle, render::PlotSeries::Diamond,
+                                               render::PlotSeries::Cross};
+
+// The x axis of both figures: grain size when it is a group key (the paper's abscissa),
+// else the first group key. Series: the remaining group keys (viscosity in the paper).
+struct Axes {
+  int x = -1;                 // index into group_by
+  double scale = 1;           // m -> mm for grain sizes
+  std::string label;
+  std::vector<std::string> categories;  // non-numeric x values
+};
+
+Axes pick_axes(const Study& s, const std::vector<GroupStats>& groups) {
+  Axes a;
+  if (s.group_by.empty()) return a;
+  auto it = std::find(s.group_by.begin(), s.group_by.end(), "grains.mean_diameter");
+  a.x = it != s.group_by.end() ? int(it - s.group_by.begin()) : 0;
+  const std::string& key = s.group_by[std::size_t(a.x)];
+  bool numeric = true;
+  for (auto& g : groups) numeric = numeric && std::isfinite(to_number(g.values[std::size_t(a.x)]));
+  if (!numeric)
+    for (auto& g : groups)
+      if (std::find(a.categories.begin(), a.categories.end(), g.values[std::size_t(a.x)]) == a.categories.end())
+        a.categories.push_back(g.values[std::size_t(a.x)]);
+  if (key == "grains.mean_diameter" && numeric) {
+    a.scale = 1e3;
+    a.label = "mean grain diameter D (mm)";
+  } else {
+    a.label = with_unit(key, key);
+  }
+  return a;
+}
+
+double x_of(const Axes& a, const std::string& v) {
+  if (!a.categories.empty())
+    return double(std::find(a.categories.begin(), a.categories.end(), v) - a.categories.begin());
+  return to_number(v) * a.scale;
+}
+
+std::string series_label(const Study& s, const Axes& a, const std::vector<std::string>& values) {
+  std::string l;
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    if (int(k) == a.x) continue;
+    const std::string& key = s.group_by[k];
+    std::string name = key == "fluid.viscosity" ? "nu" : key;
+    std::string u = unit_of(key);
+    l += (l.empty() ? "" : ", ") + name + " = " + values[k] + (u.empty() || u == "-" ? "" : " " + u);
+  }
+  return l.empty() ? "all cases" : l;
+}
+
+std::vector<std::string> other_values(const Axes& a, const std::vector<std::string>& v) {
+  std::vector<std::string> o;
+  for (std::size_t k = 0; k < v.size(); ++k)
+    if (int(k) != a.x) o.push_back(v[k]);
+  return o;
+}
+
+render::Figure critical_velocity_figure(const Study& s, const Axes& a, const std::vector<GroupStats>& groups) {
+  render::Plot p;
+  p.title = "Critical jet velocity at erosion onset, mean +- 1 sd over seeds (cf. paper Fig. 11)";
+  p.xlabel = a.label;
+  p.ylabel = with_unit(s.metric, s.metric);
+  p.categories = a.categories;
+  std::vector<std::vector<std::string>> keys;
+  for (auto& g : groups) {
+    if (g.metric.n == 0) continue;
+    auto key = other_values(a, g.values);
+    auto it = std::find(keys.begin(), keys.end(), key);
+    std::size_t si = std::size_t(it - keys.begin());
+    if (it == keys.end()) {
+      keys.push_back(key);
+      render::PlotSeries ps;
+      ps.name = series_label(s, a, g.values);
+      ps.style = render::PlotSeries::LineMarkers;
+      ps.rgb = kPalette[si % 8];
+      ps.marker = kMarkers[si % 5];
+      p.series.push_back(ps);
+    }
+    auto& ps = p.series[si];
+    ps.x.push_back(x_of(a, g.values[std::size_t(a.x)]));
+    ps.y.push_back(g.metric.mean);
+    ps.yerr.push_back(std::isfinite(g.metric.sd) ? g.metric.sd : 0.0);
+  }
+  for (auto& ps : p.series) {  // lines drawn in x order
+    std::vector<std::size_t> o(ps.x.size());
+    for (std::size_t i = 0; i < o.size(); ++i) o[i] = i;
+    std::sort(o.begin(), o.end(), [&](auto i, auto j) { return ps.x[i] < ps.x[j]; });
+    auto perm = [&](std::vector<double>& v) {
+      std::vector<double> w;
+      for (auto i : o) w.push_back(v[i]);
+      v = w;
+    };
+    perm(ps.x); perm(ps.y); perm(ps.yerr);
+  }
+  render::Figure f;
+  f.panels.push_back(p);
+  return f;
+}
+
+render::Figure onset_locations_figure(const Study& s, const Axes& a, const CsvTable& t) {
+  render::Plot p;
+  p.title = "Initial location of the first displaced grain (cf. paper Fig. 10)";
+  p.xlabel = "x/H of the first mover (-)";
+  p.ylabel = a.label;
+  const int st = t.column("status"), xc = t.column("onset.x_over_H");
+  std::vector<int> gcol;
+  for (auto& k : s.group_by) gcol.push_back(t.column(k));
+  std::vector<std::vector<std::string>> keys;
+  double ylo = HUGE_VAL, yhi = -HUGE_VAL;
+  for (auto& r : t.rows) {
+    if (st < 0 || xc < 0 || r[std::size_t(st)] != "ok") continue;
+    double xh = to_number(r[std::size_t(xc)]);
+    if (!std::isfinite(xh)) continue;
+    std::vector<std::string> values;
+    for (int c : gcol) values.push_back(c >= 0 ? r[std::size_t(c)] : "");
+    double y = x_of(a, values[std::size_t(a.x)]);
+    if (!std::isfinite(y)) continue;
+    auto key = other_values(a, values);
+    auto it = std::find(keys.begin(), keys.end(), key);
+    std::size_t si = std::size_t(it - keys.begin());
+    if (it == keys.end()) {
+      keys.push_back(key);
+      render::PlotSeries ps;
+      ps.name = series_label(s, a, values);
+      ps.style = render::PlotSeries::Markers;
+      ps.rgb = kPalette[si % 8];
+      ps.marker = kMarkers[si % 5];
+      p.series.push_back(ps);
+    }
+    p.series[si].x.push_back(xh);
+    p.series[si].y.push_back(y);
+    ylo = std::min(ylo, y);
+    yhi = std::max(yhi, y);
+  }
+  if (p.series.empty()) return {};
+  const double pad = yhi > ylo ? 0.1 * (yhi - ylo) : std::max(0.1 * std::fabs(yhi), 0.5);
+  p.ymin = ylo - pad;
+  p.ymax = yhi + pad;
+  if (!a.categories.empty()) p.ylabel += " (category index)";
+  // Shear-stress maxima of impinging jets as approximate references: the paper's Fig. 10 uses
+  // Rajaratnam 1976 and Weidner et al. 2012, whose exact values we could not confirm
+  // (shared/reference/validation.md §5). Drawn: round turbulent jets, r ~ 0.14 H (Beltaos &
+  // Rajaratnam 1974), and plane jets, x ~ 0.1-0.2 H (upper end 0.2 H).
+  struct Ref { double x; const char* name; std::uint32_t rgb; };
+  const Ref refs[] = {{0.14, "|x|/H = 0.14: tau_max, round jets (Beltaos & Rajaratnam 1974), approx. ref.", 0x555555},
+                      {0.20, "|x|/H = 0.2: tau_max, plane jets (x = 0.1-0.2 H), approx. ref.", 0x999999}};
+  for (auto& ref : refs)
+    for (double sign : {+1.0, -1.0}) {
+      render::PlotSeries ps;
+      ps.name = sign > 0 ? ref.name : "";
+      ps.style = render::PlotSeries::Dashed;
+      ps.rgb = ref.rgb;
+      ps.x = {sign * ref.x, sign * ref.x};
+      ps.y = {p.ymin, p.ymax};
+      p.series.push_back(ps);
+    }
+  p.vlines = {0.0};  // jet axis
+  double xmax = 0.3;
+  for (auto& ps : p.series)
+    for (double x : ps.x) xmax = std::max(xmax, std::fabs(x) * 1.1);
+  p.xmin = -xmax;
+  p.xmax = xmax;
+  render::Figure f;
+  f.panels.push_back(p);
+  return f;
+}
+}  // namespace
+
+int write_study_plots(const std::string& dir, const Study& s, const CsvTable& results,
+                      const std::vector<GroupStats>& groups, std::vector<std::string>* warnings) {
+  auto warn = [&](const std::string& w) {
+    if (warnings) warnings->push_back(w);
+  };
+  if (s.group_by.empty() || groups.empty()) {
+    warn("no groups to plot (study.group_by is empty or no case finished); plots skipped");
+    return 0;
+  }
+  Axes a = pick_axes(s, groups);
+  int written = 0;
+  auto save = [&](const render::Figure& f, const std::string& name) {
+    if (f.panels.empty() || f.panels[0].series.empty()) {
+      warn(name + ": no finite values to plot; skipped");
+      return;
+    }
+    try {
+      render::save_figure(f, dir + "/" + name);
+      ++written;
+    } catch (const std::exception& e) {  // no GL context, bad ranges: the study stands without plots
+      warn(name + " not drawn: " + e.what());
+    }
+  };
+  save(critical_velocity_figure(s, a, groups), "critical_velocity.png");
+  save(onset_locations_figure(s, a, results), "onset_locations.png");
+  return written;
+}
+
+}  // namespace je::app

@@ -1,0 +1,42 @@
+#pragma once
+// [SECTION] Study aggregation and figures: results.csv -> summary.csv + plots/*.png.
+// Groups are the study's group_by keys (seeds are what is averaged over, as in the paper's
+// Figs. 10 and 11: 3 random assemblies per grain size and viscosity). Statistics are the mean
+// and the sample standard deviation (n - 1), over cases with status ok and a finite value.
+// Cost: linear in the number of cases; a figure takes a few ms (PNG encoding).
+#include <string>
+#include <vector>
+
+#include "app/sweep.hpp"
+
+namespace je::app {
+
+struct MeanSd {
+  int n = 0;
+  double mean = 0, sd = 0;  // NaN when n == 0 (mean) or n < 2 (sd)
+};
+MeanSd mean_sd(const std::vector<double>& v);  // non-finite entries are skipped
+
+struct GroupStats {
+  std::vector<std::string> values;  // one label per Study::group_by key
+  int cases = 0, ok = 0;            // finished cases in the group, of which status ok
+  MeanSd metric, x_over_h;          // study metric and onset.x_over_H
+};
+
+// Groups in order of first appearance in `results` (rows are in case order).
+std::vector<GroupStats> aggregate(const Study& s, const CsvTable& results);
+
+// Unit of a scene or result key for column headers ("m/s", "m^2/s", "-"); "" if unknown.
+std::string unit_of(const std::string& key);
+
+// summary.csv: group keys (with units), cases, ok, n/mean/sd of the metric and of x/H.
+void write_summary_csv(const std::string& path, const Study& s, const std::vector<GroupStats>& g);
+
+// plots/critical_velocity.png (metric vs grain size per viscosity, +-1 sd error bars; paper
+// Fig. 11) and plots/onset_locations.png (x/H of each case's first mover vs grain size, with
+// approximate shear-maximum references; paper Fig. 10). Never throws: returns the figures
+// written and appends a warning for each figure that could not be drawn (e.g. no GL context).
+int write_study_plots(const std::string& plot_dir, const Study& s, const CsvTable& results,
+                      const std::vector<GroupStats>& groups, std::vector<std::string>* warnings);
+
+}  // namespace je::app

@@ -1,0 +1,106 @@
+#pragma once
+// [SECTION] Parametric studies: `jeterosion sweep STUDY.toml` (paper Figs. 10 and 11).
+//
+// A study is a base scene plus a grid of `--set section.key=value` overrides; every point of
+// the Cartesian product is one ordinary `jeterosion run` in its own child process and folder
+// (OUT/cases/<case-id>). Running cases as child processes (not threads) means a case computes
+// exactly what a single run computes, bit for bit, whether it ran alone, with --jobs N, or on an
+// MPI rank; a crashing case cannot take the study down; and OMP_NUM_THREADS per case is exact.
+//
+// Files (all under OUT):
+//   study.toml      copy of the study file (provenance)
+//   results.csv     one row per finished case, in case order; fixed column set
+//                   (case_id, grid keys, status, exit_code, kResultKeys, metric, case_wall_time_s);
+//                   rewritten atomically (tmp + rename) after each case, so a crash loses nothing.
+//   summary.csv     mean and sample standard deviation (n-1) over seeds per group_by group.
+//   plots/critical_velocity.png, plots/onset_locations.png (render module; skipped with a
+//                   warning when no OpenGL context can be created).
+//   cases/<id>/     the run's own output; logs/<id>.log its stdout + stderr.
+// Restart: cases already in results.csv with status ok, or failed with exit 2 (bad input) or
+// 3 (instability), are kept; every other case is (re)run from a clean folder.
+// Cost of the driver itself: one fork/exec per case and a CSV rewrite per finished case
+// (microseconds against runs of seconds to hours).
+#include <map>
+#include <string>
+#include <vector>
+
+namespace CLI {
+class App;
+}
+
+namespace je::app {
+
+struct SweepOptions {
+  std::string study_file;
+  std::string out_dir;        // default: out/<study name> (relative to the working directory)
+  int jobs = 1;               // cases run at once on this machine (per MPI rank under mpirun)
+  int threads_per_case = 1;   // OMP_NUM_THREADS and --threads of each case
+  bool force = false;         // discard earlier results in out_dir and run every case again
+  std::string exe;            // jeterosion binary that runs the cases; default /proc/self/exe
+  bool quiet = false;         // no per-case progress lines
+};
+
+// Runs the whole study. Exit codes: 0 every case ok, 1 some case failed (recorded in
+// results.csv with its exit code), 2 bad study input or out_dir in use (nothing written),
+// 130 interrupted (finished cases are kept; run again to resume).
+// Under `mpirun -n N` (detected from OMPI_COMM_WORLD_SIZE before MPI_Init, builds with
+// JE_HAVE_MPI only) cases are dealt round-robin to the ranks; rank 0 writes every file.
+int sweep_main(const SweepOptions& opt);
+
+// Registers `sweep STUDY.toml [--out DIR] [--jobs N] [--threads N] [--force] [--exe PATH]
+// [--quiet]` on `app`; its callback runs sweep_main and stores the exit code in *exit_code.
+CLI::App* add_sweep_command(CLI::App& app, int* exit_code);
+
+// ---- study model (public for tests) ----
+
+struct GridAxis {
+  std::string key;                  // "grains.mean_diameter"
+  std::vector<std::string> values;  // TOML text passed to --set ("0.002", "\"bgk\"", "1")
+  int line = 0;                     // line of the key in the study file
+};
+
+struct Study {
+  std::string file;        // study file as given
+  std::string name;        // [study] name: a word, names the default output folder
+  std::string base_scene;  // path of the base scene, resolved against the study's folder
+  std::string metric;      // result key aggregated, e.g. onset.inlet_velocity_m_per_s
+  std::vector<std::string> group_by;   // grid keys forming a group; seeds are averaged over
+  std::vector<GridAxis> grid;          // in file order; the first key varies slowest
+  std::vector<std::string> fixed_set;  // [set] overrides "section.key=value", file order
+};
+
+struct Case {
+  int index = 0;
+  std::string id;  // c003_grains.mean_diameter=0.002_scene.seed=1 (sanitised, deterministic)
+  std::vector<std::string> values;  // one per Study::grid axis (TOML text)
+};
+
+// Parse + validate (every case's overrides are checked against the base scene with the scene
+// parser, so a typo in a grid key fails here, before anything is written).
+// Throws je::InputError{"file:line", key, message}.
+Study load_study(const std::string& path);
+Study parse_study_text(const std::string& text, const std::string& file_name,
+                       const std::string& base_dir, bool check_scene = true);
+
+std::vector<Case> expand_cases(const Study& s);            // Cartesian product, fixed order
+std::vector<std::string> case_overrides(const Study& s, const Case& c);  // fixed set, then grid
+std::string grid_value_label(const std::string& toml_text);  // "\"bgk\"" -> bgk
+
+// Result keys always given a column (absent from results.tsv: "nan").
+extern const std::vector<std::string> kResultKeys;
+std::vector<std::string> result_columns(const Study& s);
+
+// Tolerant readers/writers of the files above.
+std::map<std::string, std::string> read_results_tsv(const std::string& path);  // {} if missing
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  int column(const std::string& name) const;  // -1 if absent
+};
+CsvTable read_csv(const std::string& path);  // empty table if missing
+void write_csv_atomic(const std::string& path, const CsvTable& t);
+
+// True when a finished case need not run again (status ok, or failed with exit 2 or 3).
+bool case_is_final(const std::string& status, int exit_code);
+
+}  // namespace je::app

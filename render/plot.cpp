@@ -1,0 +1,324 @@
+#include "render/plot.hpp"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "render/context.hpp"
+#include "render/png.hpp"
+#include "render/ticks.hpp"
+#include "sim/view.hpp"  // je::InputError (render/ includes no other sim header)
+
+namespace je::render {
+
+namespace {
+
+constexpr float kLeft = 84, kRight = 24, kTop = 36, kBottom = 58;  // panel margins, px
+constexpr float kMarker = 4.5f;                                     // marker half-size, px
+const ImU32 kInk = IM_COL32(20, 20, 20, 255);
+const ImU32 kGrid = IM_COL32(225, 225, 225, 255);
+
+ImU32 col(std::uint32_t rgb, int a = 255) {
+  return IM_COL32((rgb >> 16) & 255, (rgb >> 8) & 255, rgb & 255, a);
+}
+
+ImVec2 text_size(ImFont* f, const std::string& s) {
+  return f->CalcTextSizeA(f->FontSize, 1e9f, 0.0f, s.c_str());
+}
+
+void text_at(ImDrawList* dl, ImFont* f, ImVec2 p, const std::string& s, ImU32 c = kInk) {
+  dl->AddText(f, f->FontSize, p, c, s.c_str());
+}
+
+// Vertical text reading bottom to top, centred at c: laid out horizontally at a place that
+// is surely on screen (so ImGui's coarse clipping keeps every glyph), then its vertices
+// are rotated by -90 degrees and moved to c.
+void text_vertical(ImDrawList* dl, ImFont* f, ImVec2 c, const std::string& s, float screen_w) {
+  const ImVec2 sz = text_size(f, s);
+  const ImVec2 tmp(screen_w / 2, c.y);
+  const int v0 = dl->VtxBuffer.Size;
+  dl->AddText(f, f->FontSize, ImVec2(tmp.x - sz.x / 2, tmp.y - sz.y / 2), kInk, s.c_str());
+  for (int i = v0; i < dl->VtxBuffer.Size; ++i) {
+    ImVec2& p = dl->VtxBuffer[i].pos;
+    const float dx = p.x - tmp.x, dy = p.y - tmp.y;
+    p = ImVec2(c.x + dy, c.y - dx);
+  }
+}
+
+struct Range { double lo = INFINITY, hi = -INFINITY; void add(double v) { lo = std::min(lo, v); hi = std::max(hi, v); } };
+
+void resolve(double want_lo, double want_hi, Range r, bool log, bool pad, double* lo, double* hi) {
+  if (!(r.lo <= r.hi)) r = log ? Range{1, 10} : Range{0, 1};
+  if (log) {
+    double a = std::log10(r.lo), b = std::log10(r.hi);
+    if (b - a < 1e-9) { a -= 0.5; b += 0.5; }
+    const double p = pad ? 0.04 * (b - a) : 0;
+    *lo = std::pow(10.0, a - p);
+    *hi = std::pow(10.0, b + p);
+  } else {
+    double a = r.lo, b = r.hi;
+    if (b - a <= 1e-300) { const double d = a == 0 ? 1 : 0.1 * std::abs(a); a -= d; b += d; }
+    const double p = pad ? 0.05 * (b - a) : 0;
+    *lo = a - p;
+    *hi = b + p;
+  }
+  if (std::isfinite(want_lo)) *lo = want_lo;
+  if (std::isfinite(want_hi)) *hi = want_hi;
+  if (!(*hi > *lo)) throw InputError("plot", "range", "axis range is empty (max <= min)");
+}
+
+void check_plot(const Plot& p) {
+  for (const PlotSeries& s : p.series) {
+    if (s.x.size() != s.y.size())
+      throw InputError("plot", p.title + "/" + s.name, "series x and y have different lengths");
+    if (!s.yerr.empty() && s.yerr.size() != s.y.size())
+      throw InputError("plot", p.title + "/" + s.name, "yerr must be empty or one per point");
+  }
+  if ((p.logx && std::isfinite(p.xmin) && !(p.xmin > 0)) || (p.logy && std::isfinite(p.ymin) && !(p.ymin > 0)))
+    throw InputError("plot", p.title, "log axis needs a positive minimum");
+}
+
+PanelGeometry panel_geometry(const Plot& p, PixelRect box) {
+  check_plot(p);
+  PanelGeometry g;
+  g.area = {box.x + kLeft, box.y + kTop, std::max(10.0f, box.w - kLeft - kRight),
+            std::max(10.0f, box.h - kTop - kBottom)};
+  g.logx = p.logx;
+  g.logy = p.logy;
+  Range rx, ry;
+  bool bars = false;
+  for (const PlotSeries& s : p.series) {
+    bars |= s.style == PlotSeries::Bars;
+    for (std::size_t k = 0; k < s.x.size(); ++k) {
+      const double x = s.x[k], y = s.y[k], e = s.yerr.empty() ? 0 : std::abs(s.yerr[k]);
+      if (!std::isfinite(x) || !std::isfinite(y) || (p.logx && x <= 0)) continue;
+      rx.add(x);
+      for (double v : {y - e, y + e})
+        if (std::isfinite(v) && (!p.logy || v > 0)) ry.add(v);
+    }
+  }
+  for (auto [x, y] : p.circles) {
+    if (std::isfinite(x) && (!p.logx || x > 0)) rx.add(x);
+    if (std::isfinite(y) && (!p.logy || y > 0)) ry.add(y);
+  }
+  if (bars && !p.logy) ry.add(0.0);  // bars grow from zero
+  if (!p.categories.empty()) {
+    rx.add(-0.6);
+    rx.add(static_cast<double>(p.categories.size()) - 0.4);
+  }
+  resolve(p.xmin, p.xmax, rx, p.logx, p.categories.empty(), &g.x0, &g.x1);
+  resolve(p.ymin, p.ymax, ry, p.logy, true, &g.y0, &g.y1);
+  if (bars && !p.logy && !std::isfinite(p.ymin) && ry.lo >= 0) g.y0 = 0;  // bars stand on the axis
+  return g;
+}
+
+void dashed(ImDrawList* dl, const std::vector<ImVec2>& pts, ImU32 c, float thick) {
+  constexpr float kOn = 9, kOff = 6;
+  float phase = 0;  // distance into the current on+off period
+  for (std::size_t k = 1; k < pts.size(); ++k) {
+    const ImVec2 a = pts[k - 1], b = pts[k];
+    const float len = std::hypot(b.x - a.x, b.y - a.y);
+    float s = 0;
+    while (s < len) {
+      const bool on = phase < kOn;
+      const float step = std::min(len - s, on ? kOn - phase : kOn + kOff - phase);
+      if (on) {
+        const float t0 = s / len, t1 = (s + step) / len;
+        dl->AddLine(ImVec2(a.x + (b.x - a.x) * t0, a.y + (b.y - a.y) * t0),
+                    ImVec2(a.x + (b.x - a.x) * t1, a.y + (b.y - a.y) * t1), c, thick);
+      }
+      s += step;
+      phase += step;
+      if (phase >= kOn + kOff) phase = 0;
+    }
+  }
+}
+
+void marker(ImDrawList* dl, PlotSeries::Marker m, ImVec2 p, ImU32 c) {
+  const float r = kMarker;
+  switch (m) {
+    case PlotSeries::Square: dl->AddRectFilled(ImVec2(p.x - r, p.y - r), ImVec2(p.x + r, p.y + r), c); break;
+    case PlotSeries::Triangle:
+      dl->AddTriangleFilled(ImVec2(p.x, p.y - 1.2f * r), ImVec2(p.x - 1.1f * r, p.y + 0.8f * r),
+                            ImVec2(p.x + 1.1f * r, p.y + 0.8f * r), c);
+      break;
+    case PlotSeries::Circle: dl->AddCircleFilled(p, r, c, 16); break;
+    case PlotSeries::Cross:
+      dl->AddLine(ImVec2(p.x - r, p.y - r), ImVec2(p.x + r, p.y + r), c, 2.0f);
+      dl->AddLine(ImVec2(p.x - r, p.y + r), ImVec2(p.x + r, p.y - r), c, 2.0f);
+      break;
+    case PlotSeries::Diamond:
+      dl->AddQuadFilled(ImVec2(p.x, p.y - 1.3f * r), ImVec2(p.x + r, p.y), ImVec2(p.x, p.y + 1.3f * r),
+                        ImVec2(p.x - r, p.y), c);
+      break;
+  }
+}
+
+void draw_panel(ImDrawList* dl, const Plot& p, const PanelGeometry& g, float screen_w) {
+  Context& ctx = Context::instance();
+  ImFont* font = ctx.font();
+  ImFont* tfont = ctx.title_font();
+  const PixelRect& a = g.area;
+  const ImVec2 amin(a.x, a.y), amax(a.x + a.w, a.y + a.h);
+
+  // ---- ticks, grid, labels ----
+  std::vector<std::pair<double, std::string>> xt, yt;
+  if (!p.categories.empty()) {
+    for (std::size_t k = 0; k < p.categories.size(); ++k)
+      if (k >= g.x0 && k <= g.x1) xt.emplace_back(static_cast<double>(k), p.categories[k]);
+  } else {
+    for (double t : g.logx ? log_ticks(g.x0, g.x1) : nice_ticks(g.x0, g.x1, std::max(2, static_cast<int>(a.w / 100))))
+      xt.emplace_back(t, format_tick(t));
+  }
+  for (double t : g.logy ? log_ticks(g.y0, g.y1) : nice_ticks(g.y0, g.y1, std::max(2, static_cast<int>(a.h / 60))))
+    yt.emplace_back(t, format_tick(t));
+  for (auto& [t, s] : xt) {
+    const float x = g.to_px_x(t);
+    if (p.categories.empty()) dl->AddLine(ImVec2(x, a.y), ImVec2(x, a.y + a.h), kGrid);
+    dl->AddLine(ImVec2(x, a.y + a.h), ImVec2(x, a.y + a.h + 5), kInk, 1.0f);
+    const ImVec2 ts = text_size(font, s);
+    text_at(dl, font, ImVec2(std::round(x - ts.x / 2), a.y + a.h + 7), s);
+  }
+  for (auto& [t, s] : yt) {
+    const float y = g.to_px_y(t);
+    dl->AddLine(ImVec2(a.x, y), ImVec2(a.x + a.w, y), kGrid);
+    dl->AddLine(ImVec2(a.x - 5, y), ImVec2(a.x, y), kInk, 1.0f);
+    const ImVec2 ts = text_size(font, s);
+    text_at(dl, font, ImVec2(std::round(a.x - 8 - ts.x), std::round(y - ts.y / 2)), s);
+  }
+  if (!p.xlabel.empty()) {
+    const ImVec2 ts = text_size(font, p.xlabel);
+    text_at(dl, font, ImVec2(std::round(a.x + a.w / 2 - ts.x / 2), a.y + a.h + 9 + font->FontSize), p.xlabel);
+  }
+  if (!p.ylabel.empty()) text_vertical(dl, font, ImVec2(a.x - kLeft + 12, a.y + a.h / 2), p.ylabel, screen_w);
+  if (!p.title.empty()) {
+    const ImVec2 ts = text_size(tfont, p.title);
+    text_at(dl, tfont, ImVec2(std::round(a.x + a.w / 2 - ts.x / 2), a.y - kTop + 6), p.title);
+  }
+
+  // ---- data, clipped to the axes box ----
+  dl->PushClipRect(amin, amax, true);
+  for (double xv : p.vlines)
+    if (std::isfinite(xv) && (!g.logx || xv > 0)) {
+      const float x = g.to_px_x(xv);
+      dashed(dl, {ImVec2(x, a.y), ImVec2(x, a.y + a.h)}, IM_COL32(110, 110, 110, 255), 1.2f);
+    }
+  int nbars = 0, bar_index = 0;
+  for (const PlotSeries& s : p.series) nbars += s.style == PlotSeries::Bars;
+  for (const PlotSeries& s : p.series) {
+    const ImU32 c = col(s.rgb);
+    std::vector<ImVec2> pts;
+    std::vector<std::size_t> idx;
+    for (std::size_t k = 0; k < s.x.size(); ++k) {
+      if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
+      if ((g.logx && s.x[k] <= 0) || (g.logy && s.y[k] <= 0)) continue;
+      pts.emplace_back(g.to_px_x(s.x[k]), g.to_px_y(s.y[k]));
+      idx.push_back(k);
+    }
+    if (s.style == PlotSeries::Bars) {
+      double spacing = p.categories.empty() ? INFINITY : 1.0;
+      for (std::size_t k = 1; k < s.x.size(); ++k) spacing = std::min(spacing, std::abs(s.x[k] - s.x[k - 1]));
+      if (!std::isfinite(spacing) || spacing <= 0) spacing = 1;
+      const double group = 0.8 * spacing, width = group / std::max(1, nbars);
+      const float base = g.to_px_y(g.logy ? g.y0 : std::clamp(0.0, g.y0, g.y1));
+      for (std::size_t k = 0; k < idx.size(); ++k) {
+        const double xc = s.x[idx[k]] - group / 2 + (bar_index + 0.5) * width;
+        const float xa = g.to_px_x(xc - width / 2), xb = g.to_px_x(xc + width / 2);
+        dl->AddRectFilled(ImVec2(xa, std::min(base, pts[k].y)), ImVec2(xb, std::max(base, pts[k].y)), c);
+        pts[k].x = 0.5f * (xa + xb);  // error bars at the bar centre
+      }
+      ++bar_index;
+    }
+    if (s.style == PlotSeries::Line || s.style == PlotSeries::LineMarkers)
+      if (pts.size() >= 2) dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), c, 0, 2.0f);
+    if (s.style == PlotSeries::Dashed) dashed(dl, pts, c, 2.0f);
+    if (!s.yerr.empty())
+      for (std::size_t k = 0; k < idx.size(); ++k) {
+        const double e = std::abs(s.yerr[idx[k]]), y = s.y[idx[k]];
+        if (!std::isfinite(e) || e == 0) continue;
+        const float ya = g.to_px_y(g.logy && y - e <= 0 ? g.y0 : y - e), yb = g.to_px_y(y + e);
+        const float x = pts[k].x;
+        dl->AddLine(ImVec2(x, ya), ImVec2(x, yb), c, 1.5f);
+        dl->AddLine(ImVec2(x - 4, ya), ImVec2(x + 4, ya), c, 1.5f);
+        dl->AddLine(ImVec2(x - 4, yb), ImVec2(x + 4, yb), c, 1.5f);
+      }
+    if (s.style == PlotSeries::Markers || s.style == PlotSeries::LineMarkers)
+      for (const ImVec2& q : pts) marker(dl, s.marker, q, c);
+  }
+  for (auto [x, y] : p.circles)
+    if (std::isfinite(x) && std::isfinite(y) && (!g.logx || x > 0) && (!g.logy || y > 0))
+      dl->AddCircle(ImVec2(g.to_px_x(x), g.to_px_y(y)), 8.0f, IM_COL32(230, 20, 20, 255), 24, 2.0f);
+  dl->PopClipRect();
+  dl->AddRect(ImVec2(amin.x - 0.5f, amin.y - 0.5f), ImVec2(amax.x + 0.5f, amax.y + 0.5f), kInk, 0, 0, 1.0f);
+
+  // ---- legend, top-right inside the box ----
+  std::vector<const PlotSeries*> named;
+  for (const PlotSeries& s : p.series) if (!s.name.empty()) named.push_back(&s);
+  if (p.legend && !named.empty()) {
+    float tw = 0;
+    for (auto* s : named) tw = std::max(tw, text_size(font, s->name).x);
+    const float row = font->FontSize + 5, sample = 30, pad = 7;
+    const float bw = pad + sample + 6 + tw + pad, bh = pad + row * named.size() + pad - 5;
+    const ImVec2 b0(a.x + a.w - bw - 8, a.y + 8);
+    dl->AddRectFilled(b0, ImVec2(b0.x + bw, b0.y + bh), IM_COL32(255, 255, 255, 235));
+    dl->AddRect(b0, ImVec2(b0.x + bw, b0.y + bh), IM_COL32(160, 160, 160, 255));
+    for (std::size_t k = 0; k < named.size(); ++k) {
+      const PlotSeries& s = *named[k];
+      const ImU32 c = col(s.rgb);
+      const float y = b0.y + pad + row * k + font->FontSize / 2;
+      const ImVec2 l0(b0.x + pad, y), l1(b0.x + pad + sample, y);
+      switch (s.style) {
+        case PlotSeries::Line: dl->AddLine(l0, l1, c, 2.0f); break;
+        case PlotSeries::Dashed: dashed(dl, {l0, l1}, c, 2.0f); break;
+        case PlotSeries::Markers: marker(dl, s.marker, ImVec2(l0.x + sample / 2, y), c); break;
+        case PlotSeries::LineMarkers:
+          dl->AddLine(l0, l1, c, 2.0f);
+          marker(dl, s.marker, ImVec2(l0.x + sample / 2, y), c);
+          break;
+        case PlotSeries::Bars:
+          dl->AddRectFilled(ImVec2(l0.x + 6, y - 5), ImVec2(l1.x - 6, y + 5), c);
+          break;
+      }
+      text_at(dl, font, ImVec2(l1.x + 6, std::round(y - font->FontSize / 2)), s.name);
+    }
+  }
+}
+
+}  // namespace
+
+float PanelGeometry::to_px_x(double x) const {
+  const double t = logx ? (std::log10(x) - std::log10(x0)) / (std::log10(x1) - std::log10(x0))
+                        : (x - x0) / (x1 - x0);
+  return area.x + static_cast<float>(t * area.w);
+}
+
+float PanelGeometry::to_px_y(double y) const {
+  const double t = logy ? (std::log10(y) - std::log10(y0)) / (std::log10(y1) - std::log10(y0))
+                        : (y - y0) / (y1 - y0);
+  return area.y + area.h - static_cast<float>(t * area.h);
+}
+
+std::vector<PanelGeometry> figure_layout(const Figure& f) {
+  if (f.panels.empty()) throw InputError("plot", "panels", "figure has no panels");
+  if (f.w < 100 || f.h < 80 * static_cast<int>(f.panels.size()) || f.w > 16384 || f.h > 16384)
+    throw InputError("plot", "size", "figure size too small or too large for its panels");
+  std::vector<PanelGeometry> out;
+  const float ph = static_cast<float>(f.h) / f.panels.size();
+  for (std::size_t k = 0; k < f.panels.size(); ++k)
+    out.push_back(panel_geometry(f.panels[k], PixelRect{0, std::round(ph * k), static_cast<float>(f.w), std::round(ph)}));
+  return out;
+}
+
+Image render_figure(const Figure& f) {
+  const std::vector<PanelGeometry> geo = figure_layout(f);
+  Context& ctx = Context::instance();
+  ctx.begin_frame(f.w, f.h, Rgb{255, 255, 255});
+  ImDrawList* dl = ImGui::GetForegroundDrawList();
+  for (std::size_t k = 0; k < f.panels.size(); ++k) draw_panel(dl, f.panels[k], geo[k], static_cast<float>(f.w));
+  return ctx.end_frame();
+}
+
+void save_figure(const Figure& f, const std::string& path) { write_png(path, render_figure(f)); }
+
+}  // namespace je::render

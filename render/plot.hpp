@@ -1,0 +1,61 @@
+#pragma once
+// Figures: 2D line/marker/bar plots to PNG through the same OSMesa + ImGui context as the
+// frames (ImGui draw lists: anti-aliased lines, text). Shapes needed for the paper's
+// Figures 3-11: log-log centreline decay against analytic laws, profiles at several
+// heights, normalised collapse, two stacked panels sharing the width (Fig. 8/9), scatter
+// with error bars (Fig. 11), and bars for the per-stage time breakdown.
+// Cost: a few ms per figure (dominated by PNG encoding).
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "render/image.hpp"
+#include "render/pixel_rect.hpp"
+
+namespace je::render {
+
+struct PlotSeries {
+  enum Style { Line, Dashed, Markers, LineMarkers, Bars };
+  enum Marker { Square, Triangle, Circle, Cross, Diamond };
+  std::string name;                 // legend entry; empty: not in the legend
+  std::vector<double> x, y, yerr;   // yerr empty or one per point (+- half-length)
+  Style style = Line;
+  std::uint32_t rgb = 0x1f77b4;     // 0xRRGGBB
+  Marker marker = Circle;
+};
+
+struct Plot {
+  static constexpr double kAuto = std::numeric_limits<double>::quiet_NaN();
+  std::string title, xlabel, ylabel;  // labels carry units: "z/H (-)", "u (m/s)"
+  std::vector<PlotSeries> series;
+  double xmin = kAuto, xmax = kAuto, ymin = kAuto, ymax = kAuto;  // NaN = from the data
+  bool logx = false, logy = false;
+  std::vector<double> vlines;                       // reference lines x = const (e.g. +-H)
+  std::vector<std::pair<double, double>> circles;   // marked points: red circles at (x, y)
+  std::vector<std::string> categories;              // non-empty: x tick k is categories[k]
+  bool legend = true;
+};
+
+struct Figure {
+  std::vector<Plot> panels;  // stacked vertically, shared width
+  int w = 1000, h = 700;
+};
+
+// Resolved axes of one panel (pixels: top-left origin, y down), for callers and tests.
+struct PanelGeometry {
+  PixelRect area;                // the axes box
+  double x0 = 0, x1 = 1, y0 = 0, y1 = 1;  // data range shown (data units, not log)
+  bool logx = false, logy = false;
+  float to_px_x(double x) const;
+  float to_px_y(double y) const;
+};
+
+// Throws je::InputError for an empty figure, mismatched series lengths or bad sizes.
+std::vector<PanelGeometry> figure_layout(const Figure& f);
+Image render_figure(const Figure& f);
+void save_figure(const Figure& f, const std::string& path);  // PNG, atomic
+
+}  // namespace je::render

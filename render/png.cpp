@@ -1,0 +1,92 @@
+#include "render/png.hpp"
+
+#include <png.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+#include <vector>
+
+namespace je::render {
+
+namespace {
+
+[[noreturn]] void png_fail(png_structp png, png_const_charp msg) {
+  auto* err = static_cast<std::string*>(png_get_error_ptr(png));
+  if (err) *err = msg;
+  png_longjmp(png, 1);
+}
+
+void png_warn(png_structp, png_const_charp) {}
+
+// Everything that touches setjmp lives here, with no C++ objects needing destructors
+// on the stack between setjmp and the libpng calls (longjmp skips destructors).
+bool encode(std::FILE* f, const Image& img, int level, std::string* err,
+            png_bytep* rows) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, err, png_fail, png_warn);
+  if (!png) { *err = "png_create_write_struct failed"; return false; }
+  png_infop info = png_create_info_struct(png);
+  if (!info) { png_destroy_write_struct(&png, nullptr); *err = "out of memory"; return false; }
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return false;
+  }
+  png_init_io(png, f);
+  png_set_compression_level(png, level);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
+  png_set_IHDR(png, info, img.w, img.h, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
+  png_write_info(png, info);
+  png_write_image(png, rows);
+  png_write_end(png, info);
+  png_destroy_write_struct(&png, &info);
+  return true;
+}
+
+}  // namespace
+
+void write_png(const std::string& path, const Image& img, int level) {
+  if (img.w <= 0 || img.h <= 0 ||
+      img.rgb.size() != static_cast<std::size_t>(img.w) * img.h * 3)
+    throw std::runtime_error("write_png " + path + ": image size does not match its buffer");
+  const std::string tmp = path + ".tmp";
+  std::FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) throw std::runtime_error("write_png " + path + ": cannot open " + tmp + ": " +
+                                   std::strerror(errno));
+  std::vector<png_bytep> rows(img.h);
+  for (int y = 0; y < img.h; ++y)
+    rows[y] = const_cast<png_bytep>(img.rgb.data() + static_cast<std::size_t>(y) * img.w * 3);
+  std::string err;
+  const bool ok = encode(f, img, level < 0 ? 0 : (level > 9 ? 9 : level), &err, rows.data());
+  const bool closed = std::fclose(f) == 0;
+  if (!ok || !closed) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("write_png " + path + ": " + (ok ? "write failed (disk full?)" : err));
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("write_png " + path + ": rename failed: " + ec.message());
+  }
+}
+
+Image read_png(const std::string& path) {
+  png_image pi;
+  std::memset(&pi, 0, sizeof pi);
+  pi.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&pi, path.c_str()))
+    throw std::runtime_error("read_png " + path + ": " + pi.message);
+  pi.format = PNG_FORMAT_RGB;
+  Image img(static_cast<int>(pi.width), static_cast<int>(pi.height));
+  if (!png_image_finish_read(&pi, nullptr, img.rgb.data(), 0, nullptr)) {
+    std::string msg = pi.message;
+    png_image_free(&pi);
+    throw std::runtime_error("read_png " + path + ": " + msg);
+  }
+  return img;
+}
+
+}  // namespace je::render

@@ -1,0 +1,98 @@
+#include "sim/coupling/wall_fill.hpp"
+
+#include "sim/core/core.hpp"
+
+namespace je::coupling {
+
+using lbm::kCx;
+using lbm::kCy;
+using lbm::kOpp;
+using lbm::kW;
+
+namespace {
+
+// Bounced value of one link; Scheme is a compile-time choice, so each fill is its own loop.
+enum class Kind { Bouzidi, Simple };
+
+template <Kind K, class T>
+inline double bounce(T* const* src, const Link& l, long off, double cu) {
+  const int q = l.q;
+  const double fi = src[q][l.cell];
+  if constexpr (K == Kind::Simple) {
+    return fi - 6.0 * kW[q] * cu;
+  } else {
+    const double d = l.delta;
+    if (d < 0.5) {
+      if (!l.second_fluid) return fi - 6.0 * kW[q] * cu;
+      return 2.0 * d * fi + (1.0 - 2.0 * d) * double(src[q][l.cell - off]) - 6.0 * kW[q] * cu;
+    }
+    return fi / (2.0 * d) + (2.0 * d - 1.0) / (2.0 * d) * double(src[kOpp[q]][l.cell]) -
+           3.0 / d * kW[q] * cu;
+  }
+}
+
+template <Kind K, class T>
+void fill(lbm::Lattice<T>& lat, const LinkSet& ls, const BodyMotion& m, BodyForces& out) {
+  const Grid& g = ls.grid;
+  ensure(g.nx == lat.nx() && g.ny == lat.ny(), "wall fill: LinkSet grid differs from lattice");
+  ensure(m.size() == ls.n_bodies(), "wall fill: BodyMotion size differs from LinkSet bodies");
+  if (out.size() != ls.n_bodies()) out.resize(ls.n_bodies());
+  T* src[lbm::kQ];
+  for (int q = 0; q < lbm::kQ; ++q) src[q] = lat.src(q);
+  long off[lbm::kQ];
+  for (int q = 0; q < lbm::kQ; ++q) off[q] = g.offset(q);
+  const long nb = long(ls.n_bodies());
+#pragma omp parallel for schedule(dynamic, 8) if (ls.size() > 4096)
+  for (long b = 0; b < nb; ++b) {
+    const double X = m.x[b], Y = m.y[b], U = m.ux[b], V = m.uy[b], W = m.omega[b];
+    double fx = 0, fy = 0, tz = 0;
+    for (std::uint32_t k = ls.body_begin[b]; k < ls.body_begin[b + 1]; ++k) {
+      const Link& l = ls.links[k];
+      const int q = l.q;
+      const double ex = kCx[q], ey = kCy[q];
+      const double rx = g.image_dx(g.cell_x(l.cell) + 0.5 + l.delta * ex - X);
+      const double ry = g.image_dy(g.cell_y(l.cell) + 0.5 + l.delta * ey - Y);
+      const double uwx = U - W * ry, uwy = V + W * rx;
+      const double cu = ex * uwx + ey * uwy;
+      const double fi = src[q][l.cell];
+      const T val = T(bounce<K>(src, l, off[q], cu));
+      src[kOpp[q]][l.cell + off[q]] = val;
+      // Wen 2014: dF = (c_i - u_w) f*_i - (c_ibar - u_w) f_ibar
+      const double fb = double(val);
+      const double dfx = ex * (fi + fb) - uwx * (fi - fb);
+      const double dfy = ey * (fi + fb) - uwy * (fi - fb);
+      fx += dfx;
+      fy += dfy;
+      tz += rx * dfy - ry * dfx;
+    }
+    out.fx[b] = fx;
+    out.fy[b] = fy;
+    out.tz[b] = tz;
+  }
+}
+
+}  // namespace
+
+template <class T>
+void fill_bouzidi(lbm::Lattice<T>& lat, const LinkSet& ls, const BodyMotion& m, BodyForces& out) {
+  fill<Kind::Bouzidi>(lat, ls, m, out);
+}
+
+template <class T>
+void fill_simple(lbm::Lattice<T>& lat, const LinkSet& ls, const BodyMotion& m, BodyForces& out) {
+  fill<Kind::Simple>(lat, ls, m, out);
+}
+
+template <class T>
+WallFillFn<T> pick_wall_fill(WallScheme s) {
+  return s == WallScheme::Bouzidi ? &fill_bouzidi<T> : &fill_simple<T>;
+}
+
+template void fill_bouzidi<float>(lbm::Lattice<float>&, const LinkSet&, const BodyMotion&, BodyForces&);
+template void fill_bouzidi<double>(lbm::Lattice<double>&, const LinkSet&, const BodyMotion&, BodyForces&);
+template void fill_simple<float>(lbm::Lattice<float>&, const LinkSet&, const BodyMotion&, BodyForces&);
+template void fill_simple<double>(lbm::Lattice<double>&, const LinkSet&, const BodyMotion&, BodyForces&);
+template WallFillFn<float> pick_wall_fill<float>(WallScheme);
+template WallFillFn<double> pick_wall_fill<double>(WallScheme);
+
+}  // namespace je::coupling

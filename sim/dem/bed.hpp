@@ -1,0 +1,60 @@
+#pragma once
+// [SECTION] build_bed: a granular bed deposited under gravity (paper Section 3, Table 1).
+// 1. Diameters uniform in [D_min, D_max], D_max/D_min = polydispersity, D_min + D_max =
+//    2 D_mean (so the mean diameter is D_mean).
+// 2. Random sequential placement WITHOUT overlap in loose rows above the box (row pitch
+//    1.05 D_max, random gaps 0-0.3 D_mean, vertical jitter, small random velocities), with
+//    enough grains to fill fill_factor x height at packing 0.82.
+// 3. Deposition under gravity in a box [0, width] with side and bottom walls, with the bed's
+//    friction but a damping ratio of at least 0.5 (e <= 0.3) so the grains stop sooner, and
+//    with a tangential spring kt = kn/3 when the material has none: the purely viscous law
+//    creeps at ~F_t dt/m_t (contact_law.hpp), ~3e-3 m/s deep in the paper bed, and would
+//    never meet the rest criterion.
+//    Relaxed until the largest grain speed stays below settle_speed_fraction * sqrt(g D_mean)
+//    for settle_hold_time.
+// 4. Fill to the target height, then trim: grains whose CENTRE lies above `height` are
+//    removed, and the bed relaxes again (same criterion).
+// Deterministic for a seed (random.hpp) and for any thread count (DemSolver).
+// Cost: paper bed (0.263 x 0.08 m, ~2,400 grains) ~0.5 s of simulated time, ~4e4 steps.
+#include <cstdint>
+
+#include "sim/dem/contact_params.hpp"
+#include "sim/dem/disks.hpp"
+
+namespace je::dem {
+
+struct BedSpec {
+  double width = 0.263;           // m, box width (Table 1 "L")
+  double height = 0.08;           // m, target bed height (Table 1 "H_s")
+  double mean_diameter = 3e-3;    // m
+  double polydispersity = 1.5;    // D_max / D_min
+  double density = 2230;          // kg/m^3
+  ContactParams contact;          // the bed's material (friction used during deposition)
+  std::uint64_t seed = 1;
+  double gravity = 9.81;          // m/s^2, downwards
+  double fill_factor = 1.1;       // grains generated / grains estimated for `height`
+  double settle_speed_fraction = 0.01;  // threshold = fraction * sqrt(g D_mean)
+  double settle_hold_time = 0.02;       // s
+  double max_time = 10.0;               // s of simulated time before giving up (InstabilityError)
+};
+
+struct Bed {
+  Disks disks;
+  double width = 0;
+  double mean_diameter = 0, polydispersity = 0, density = 0;
+  std::uint64_t seed = 0;
+  double surface_height = 0;   // max(y + R) (m)
+  double settle_time = 0;      // simulated deposition time (s)
+  std::size_t steps = 0;       // DEM steps used
+  double final_max_speed = 0;  // m/s
+};
+
+// Throws InputError for a bad spec (width < 4 D_max, polydispersity < 1, ...), and
+// InstabilityError if the bed does not settle within max_time.
+Bed build_bed(const BedSpec& spec);
+
+// D_min and D_max for a mean diameter and polydispersity.
+double min_diameter(double mean_diameter, double polydispersity);
+double max_diameter(double mean_diameter, double polydispersity);
+
+}  // namespace je::dem

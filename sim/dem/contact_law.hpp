@@ -1,0 +1,185 @@
+#pragma once
+// [SECTION] Contact law of the paper (Section 2.2), composed from independent parts:
+//   normal   NormalKelvinVoigt                     (always)
+//   shear    NoShear | ShearViscousCoulomb | ShearSpringViscousCoulomb   (optional)
+//   rolling  NoRolling | RollingViscousCoulomb      (optional)
+// ContactLaw<Shear, Rolling> is picked ONCE per material (pick_contact_law) and visited once
+// per contact loop, so a scene without rolling friction compiles and runs no rolling code
+// (architecture.md §3.6). Everything is SI per unit depth.
+//
+// Pair geometry: n is the unit normal from disk i to body j (a disk or a wall), t = (-n_y, n_x).
+// Overlap delta = R_i + R_j - |x_j - x_i| > 0. Forces are returned ON i; j gets the opposite
+// force. Sliding velocity at the contact point, including rotation (CCW omega):
+//   v_t = (v_i - v_j).t + omega_i R_i + omega_j R_j.
+// The shear force F_t (along t, on i) exerts torque l_i F_t on i and l_j F_t on j: the radius is
+// the lever arm (paper Section 2.2), measured to the contact point at the middle of the
+// overlap, l = R - delta/2 (= R to O(delta/R) ~ 1e-3). With l_i + l_j = |x_j - x_i| the pair
+// conserves angular momentum about any point to round-off, and v_t below uses the same l, so
+// the shear force can only dissipate energy (power F_t v_t <= 0).
+//   v_t = (v_i - v_j).t + omega_i l_i + omega_j l_j.
+//
+// ONE-STEP CAPS (unconditional stability of the viscous regularisations). The paper's
+// ks = 1.1e5 N s/m per m acting on m* ~ 5e-3 kg/m has a relaxation time m_t/ks ~ 3e-8 s, far
+// below the DEM step (~1e-5 s): explicit F_t = -ks v_t would overshoot and blow up. We also cap
+// |F_t| <= m_t |v_t| / dt, the force that brings the sliding velocity to zero in exactly one
+// (symplectic Euler) step if it acted alone. m_t is the tangential effective mass of the contact:
+//   1/m_t = 1/m_i + 1/m_j + l_i^2/I_i + l_j^2/I_j   (= 3/m* for two disks, I = m R^2/2;
+//   = 3/m_i against a wall; = 1/m_i for a disk with locked rotation).
+// So F_t = -sign(v_t) min(ks|v_t|, mu F_n, m_t|v_t|/dt): the Coulomb limit is untouched, and
+// below it the contact keeps the micro-slip character of the regularised law (residual creep
+// v_t ~ F_t dt/m_t instead of F_t/ks, e.g. ~1e-4 m/s for F_t ~ m g, dt = 1e-5 s).
+// Same for rolling: M_r = -sign(w_rel) min(k_roll|w_rel|, mu_roll R_eff F_n, I_r|w_rel|/dt),
+// w_rel = omega_i - omega_j, 1/I_r = 1/I_i + 1/I_j, R_eff = R_i R_j/(R_i + R_j) (= R_i on a wall).
+// CREEP OF THE VISCOUS LAW: a loaded contact below the Coulomb limit slides at v_t = F_t dt/m_t
+// (capped branch). Deep in a bed F_t ~ 0.5 N/m, m_t ~ 3e-3 kg/m, dt ~ 1.5e-5 s -> ~3e-3 m/s:
+// a deposited bed keeps flowing slowly. ShearSpringViscousCoulomb adds a tangential spring kt
+// in parallel (Cundall & Strack 1979; validation.md §6): the elastic tangential displacement xi
+// (history, one double per contact) holds the static load, so the contact sticks
+// (v_t -> 0) below mu F_n; the capped viscous term still damps; at the Coulomb limit the
+// spring is reset to xi = -(F_t + c v_t)/kt (slip). Stability: kt <= kn keeps
+// sqrt(kt/m_t) <= sqrt(3) omega0, inside the bound at dt = t_c/50.
+// Cost: ~40 flops + 1 sqrt (eta_n) per touching pair, no branches beyond the min/clamps.
+#include <algorithm>
+#include <cmath>
+#include <type_traits>
+#include <variant>
+
+#include "sim/dem/contact_params.hpp"
+
+namespace je::dem {
+
+struct PairInput {
+  double nx, ny;          // unit normal i -> j
+  double delta;           // overlap (m), > 0
+  double dvx, dvy;        // v_i - v_j (m/s)
+  double omega_i, omega_j;
+  double r_i, r_j;        // lever arms l = R - delta/2 (l_j = 0 for a wall)
+  double r_eff;           // R_i R_j/(R_i+R_j), R_i for a wall
+  double inv_m_i, inv_m_j;
+  double inv_i_i, inv_i_j;  // inverse inertia (0 for a wall)
+  double xi = 0;            // tangential spring elongation (m), history (spring law only)
+};
+
+struct PairForce {
+  double fx = 0, fy = 0;   // force on i (N/m); j gets -f
+  double tz_i = 0, tz_j = 0;  // torques on i and j (N m/m)
+  double fn = 0;           // normal force magnitude (for diagnostics)
+  double xi = 0;           // updated tangential spring elongation (spring law only)
+};
+
+// Kelvin-Voigt, clamped at F_n >= 0 (see contact_params.hpp for the restitution it implies).
+// eta_n = 2 zeta sqrt(m* kn), m* of the pair.
+struct NormalKelvinVoigt {
+  static double force(const ContactParams& p, const PairInput& c) {
+    const double m_star = 1.0 / (c.inv_m_i + c.inv_m_j);
+    const double eta = 2.0 * p.damping_ratio * std::sqrt(m_star * p.kn);
+    const double delta_dot = c.dvx * c.nx + c.dvy * c.ny;  // > 0 while approaching
+    return std::max(0.0, p.kn * c.delta + eta * delta_dot);
+  }
+};
+
+struct NoShear {
+  static void apply(const ContactParams&, const PairInput&, double, double, PairForce&) {}
+};
+
+// Viscous-regularised Coulomb (Schaefer, Dippel & Wolf 1996), with the one-step cap above.
+struct ShearViscousCoulomb {
+  static void apply(const ContactParams& p, const PairInput& c, double fn, double dt,
+                    PairForce& out) {
+    const double tx = -c.ny, ty = c.nx;
+    const double vt = c.dvx * tx + c.dvy * ty + c.omega_i * c.r_i + c.omega_j * c.r_j;
+    const double inv_mt =
+        c.inv_m_i + c.inv_m_j + c.r_i * c.r_i * c.inv_i_i + c.r_j * c.r_j * c.inv_i_j;
+    const double avt = std::abs(vt);
+    const double mag = std::min({p.ks * avt, p.mu * fn, avt / (inv_mt * dt)});
+    const double ft = vt > 0 ? -mag : mag;  // along t, on i
+    out.fx += ft * tx;
+    out.fy += ft * ty;
+    out.tz_i += c.r_i * ft;
+    out.tz_j += c.r_j * ft;
+  }
+};
+
+// Spring + capped viscous + Coulomb (see the header comment). xi is stored per contact.
+struct ShearSpringViscousCoulomb {
+  static void apply(const ContactParams& p, const PairInput& c, double fn, double dt,
+                    PairForce& out) {
+    const double tx = -c.ny, ty = c.nx;
+    const double vt = c.dvx * tx + c.dvy * ty + c.omega_i * c.r_i + c.omega_j * c.r_j;
+    const double inv_mt =
+        c.inv_m_i + c.inv_m_j + c.r_i * c.r_i * c.inv_i_i + c.r_j * c.r_j * c.inv_i_j;
+    const double visc = std::min(p.ks, 1.0 / (inv_mt * dt));  // N s/m, capped as above
+    double xi = c.xi + vt * dt;
+    double ft = -p.kt * xi - visc * vt;
+    const double lim = p.mu * fn;
+    if (std::abs(ft) > lim) {
+      ft = ft > 0 ? lim : -lim;
+      xi = -(ft + visc * vt) / p.kt;  // slip: the spring keeps what Coulomb allows
+    }
+    out.xi = fn > 0 ? xi : 0.0;  // a contact that lost its load forgets its history
+    out.fx += ft * tx;
+    out.fy += ft * ty;
+    out.tz_i += c.r_i * ft;
+    out.tz_j += c.r_j * ft;
+  }
+};
+
+struct NoRolling {
+  static void apply(const ContactParams&, const PairInput&, double, double, PairForce&) {}
+};
+
+// Rolling friction (Richefeu 2005; McNamara 2011 in the paper): resisting moment on the
+// relative rotation, regularised like the shear force, with the one-step cap on I_r.
+struct RollingViscousCoulomb {
+  static void apply(const ContactParams& p, const PairInput& c, double fn, double dt,
+                    PairForce& out) {
+    const double w = c.omega_i - c.omega_j;
+    const double aw = std::abs(w);
+    const double mag =
+        std::min({p.k_roll * aw, p.mu_roll * c.r_eff * fn, aw / ((c.inv_i_i + c.inv_i_j) * dt)});
+    const double m = w > 0 ? -mag : mag;  // on i
+    out.tz_i += m;
+    out.tz_j -= m;
+  }
+};
+
+template <class Shear, class Rolling>
+struct ContactLaw {
+  static constexpr bool kHasShear = !std::is_same_v<Shear, NoShear>;
+  static constexpr bool kHasRolling = !std::is_same_v<Rolling, NoRolling>;
+  static constexpr bool kHasHistory = std::is_same_v<Shear, ShearSpringViscousCoulomb>;
+  // Full contact force for a touching pair (delta > 0).
+  static PairForce evaluate(const ContactParams& p, const PairInput& c, double dt) {
+    PairForce out;
+    const double fn = NormalKelvinVoigt::force(p, c);
+    out.fn = fn;
+    out.fx = -fn * c.nx;  // repulsion pushes i away from j
+    out.fy = -fn * c.ny;
+    Shear::apply(p, c, fn, dt, out);
+    Rolling::apply(p, c, fn, dt, out);
+    return out;
+  }
+};
+
+using AnyContactLaw =
+    std::variant<ContactLaw<NoShear, NoRolling>, ContactLaw<ShearViscousCoulomb, NoRolling>,
+                 ContactLaw<NoShear, RollingViscousCoulomb>,
+                 ContactLaw<ShearViscousCoulomb, RollingViscousCoulomb>,
+                 ContactLaw<ShearSpringViscousCoulomb, NoRolling>,
+                 ContactLaw<ShearSpringViscousCoulomb, RollingViscousCoulomb>>;
+
+// Decide once: the composition follows has_shear / has_rolling (and a zero mu or mu_roll
+// drops the part, since it would produce no force).
+inline AnyContactLaw pick_contact_law(const ContactParams& p) {
+  const bool shear = p.has_shear && p.mu > 0 && p.ks > 0;
+  const bool roll = p.has_rolling && p.mu_roll > 0 && p.k_roll > 0;
+  if (shear && p.kt > 0)
+    return roll ? AnyContactLaw{ContactLaw<ShearSpringViscousCoulomb, RollingViscousCoulomb>{}}
+                : AnyContactLaw{ContactLaw<ShearSpringViscousCoulomb, NoRolling>{}};
+  if (shear && roll) return ContactLaw<ShearViscousCoulomb, RollingViscousCoulomb>{};
+  if (shear) return ContactLaw<ShearViscousCoulomb, NoRolling>{};
+  if (roll) return ContactLaw<NoShear, RollingViscousCoulomb>{};
+  return ContactLaw<NoShear, NoRolling>{};
+}
+
+}  // namespace je::dem

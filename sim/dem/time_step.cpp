@@ -1,0 +1,36 @@
+#include "sim/dem/time_step.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "sim/core/core.hpp"
+
+namespace je::dem {
+
+double smallest_pair_mass(double r_min, double density) {
+  return 0.5 * density * std::numbers::pi * r_min * r_min;
+}
+
+double contact_duration(const ContactParams& p, double m_star) {
+  const double w0 = std::sqrt(p.kn / m_star);
+  const double z = p.damping_ratio;
+  return z < 1.0 ? std::numbers::pi / (w0 * std::sqrt(1.0 - z * z)) : std::numbers::pi / w0;
+}
+
+double stability_bound(const ContactParams& p, double m_star) { return 2.0 / std::sqrt(p.kn / m_star); }
+
+double recommended_dt(const ContactParams& p, double m_star) {
+  const double dt = contact_duration(p, m_star) / 50.0;
+  const double z = p.damping_ratio;
+  return z > 0.5 ? std::min(dt, 0.005 / (z * z * std::sqrt(p.kn / m_star))) : dt;
+}
+
+int subcycles(double dt_lbm, double dt_dem_max, int cap) {
+  if (!(dt_lbm > 0) || !(dt_dem_max > 0) || cap < 1)
+    throw InputError("", "grains.subcycles", "subcycles needs dt_lbm > 0, dt_dem_max > 0, cap >= 1");
+  const double n = std::floor(dt_lbm / dt_dem_max) + 1.0;
+  return n >= cap ? cap : static_cast<int>(n);
+}
+
+}  // namespace je::dem

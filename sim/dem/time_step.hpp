@@ -1,0 +1,27 @@
+#pragma once
+// [SECTION] DEM time-step helpers (validation.md §6, §7).
+//   omega0 = sqrt(kn/m*), t_c = pi/(omega0 sqrt(1 - zeta^2)) (textbook Kelvin-Voigt contact
+//   duration; for zeta >= 1 we return the undamped pi/omega0, the time scale that still
+//   matters), explicit stability bound dt < 2/omega0, recommended dt = t_c/50: 50 steps per
+//   contact, the upper end of the t_c/20 - t_c/50 guidance. Strong damping needs more: the
+//   damping force uses the velocity of symplectic Euler, which lags half a step, so the error
+//   on e grows like zeta^n omega0 dt (measured at t_c/50: 0.2 % at zeta = 0.5, 7 % at 0.73).
+//   For zeta > 0.5 we take min(t_c/50, 0.005/(zeta^2 omega0)), which keeps e within 1 %
+//   (tests/dem; e = 0.1 needs zeta = 1.24, i.e. ~570 steps per contact).
+// Table 1 (D_min 2.4 mm, rho_s 2230, kn 1.1e5): m* = 5.04e-3 kg/m, t_c(zeta=0) = 6.7e-4 s,
+// dt = 1.35e-5 s -> 2 sub-cycles per LBM step of 2.3e-5 s.
+#include "sim/dem/contact_params.hpp"
+
+namespace je::dem {
+
+// m* of two disks of radius r_min and density rho_s (per unit depth): rho_s pi r^2 / 2.
+double smallest_pair_mass(double r_min, double density);
+double contact_duration(const ContactParams& p, double m_star);
+double stability_bound(const ContactParams& p, double m_star);  // 2/omega0
+double recommended_dt(const ContactParams& p, double m_star);   // t_c/50
+// Feng, Han & Owen 2007: n = floor(dt_lbm/dt_dem_max) + 1, capped at `cap` (the paper uses 2).
+// The DEM step is then dt_lbm/n; when the cap bites it exceeds dt_dem_max (the caller decides
+// whether that is acceptable: compare with stability_bound). Throws InputError for bad input.
+int subcycles(double dt_lbm, double dt_dem_max, int cap);
+
+}  // namespace je::dem

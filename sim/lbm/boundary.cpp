@@ -1,0 +1,248 @@
+#include "sim/lbm/boundary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "sim/core/core.hpp"
+#include "sim/lbm/collision.hpp"
+
+namespace je::lbm {
+
+namespace {
+
+enum class LinkKind { None, Wall, Inlet, Outlet };
+
+// Side index as in InletSpec: 0 left, 1 right, 2 bottom, 3 top.
+SideKind kind_of(const SideSpec& s, int side) {
+  switch (side) {
+    case 0: return s.left;
+    case 1: return s.right;
+    case 2: return s.bottom;
+    default: return s.top;
+  }
+}
+
+constexpr int kNormalX[4] = {-1, 1, 0, 0};  // outward normals
+constexpr int kNormalY[4] = {0, 0, -1, 1};
+
+}  // namespace
+
+template <class T>
+void DomainBoundary<T>::build(int nx, int ny, const SideSpec& sides,
+                              const std::vector<InletSpec>& inlets, const std::uint8_t* flags) {
+  ensure(nx > 0 && ny > 0, "DomainBoundary::build: empty domain");
+  nx_ = nx;
+  ny_ = ny;
+  if ((sides.left == SideKind::Periodic) != (sides.right == SideKind::Periodic))
+    throw InputError("", "fluid.boundary", "left and right must both be periodic or neither");
+  if ((sides.bottom == SideKind::Periodic) != (sides.top == SideKind::Periodic))
+    throw InputError("", "fluid.boundary", "bottom and top must both be periodic or neither");
+  periodic_x_ = sides.left == SideKind::Periodic;
+  periodic_y_ = sides.bottom == SideKind::Periodic;
+  for (std::size_t k = 0; k < inlets.size(); ++k) {
+    const InletSpec& in = inlets[k];
+    const std::string key = "fluid.inlet[" + std::to_string(k) + "]";
+    if (in.side < 0 || in.side > 3) throw InputError("", key + ".side", "side must be 0..3");
+    if (kind_of(sides, in.side) == SideKind::Periodic)
+      throw InputError("", key + ".side", "an inlet cannot sit on a periodic side");
+    const double len = in.side < 2 ? ny : nx;
+    if (!(in.start >= 0 && in.end <= len && in.start < in.end))
+      throw InputError("", key, "segment must satisfy 0 <= start < end <= side length");
+  }
+  n_inlets_ = inlets.size();
+  kappa_ = sides.outlet_pressure_relaxation;
+  if (!(kappa_ >= 0.0 && kappa_ <= 1.0))
+    throw InputError("", "fluid.outlet_pressure_relaxation", "must lie in [0, 1]");
+  walls_.clear();
+  inlets_.clear();
+  outlets_.clear();
+  outlet_prev_.clear();
+  outlet_started_ = false;
+  const int s = nx + 2;
+  auto id = [s](int x, int y) { return std::uint32_t((y + 1) * s + (x + 1)); };
+
+  // Kind of side `side` as seen from fluid cell (x, y): an inlet segment overrides the side.
+  auto side_link = [&](int side, int x, int y, int& inlet) {
+    const double along = (side < 2 ? y : x) + 0.5;
+    for (std::size_t k = 0; k < inlets.size(); ++k)
+      if (inlets[k].side == side && along >= inlets[k].start && along < inlets[k].end) {
+        inlet = int(k);
+        return LinkKind::Inlet;
+      }
+    switch (kind_of(sides, side)) {
+      case SideKind::Wall: return LinkKind::Wall;
+      case SideKind::Outlet: return LinkKind::Outlet;
+      default: return LinkKind::None;
+    }
+  };
+
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x) {
+      if (x > 0 && x < nx - 1 && y > 0 && y < ny - 1) continue;  // interior: no domain links
+      if (flags && flags[id(x, y)] != kFluid) continue;
+      for (int q = 1; q < kQ; ++q) {
+        const int tx = x + kCx[q], ty = y + kCy[q];
+        int crossed[2], nc = 0;
+        if (tx < 0) crossed[nc++] = 0;
+        if (tx >= nx) crossed[nc++] = 1;
+        if (ty < 0) crossed[nc++] = 2;
+        if (ty >= ny) crossed[nc++] = 3;
+        if (nc == 0) continue;
+        // Priority Wall > Inlet > Outlet > Periodic over the crossed sides.
+        LinkKind kind = LinkKind::None;
+        int inlet = -1, side_used = -1;
+        for (int c = 0; c < nc; ++c) {
+          int k_in = -1;
+          const LinkKind k = side_link(crossed[c], x, y, k_in);
+          if (int(k) > 0 && (kind == LinkKind::None || (k == LinkKind::Wall) ||
+                             (k == LinkKind::Inlet && kind == LinkKind::Outlet))) {
+            kind = k;
+            side_used = crossed[c];
+            if (k == LinkKind::Inlet) inlet = k_in;
+          }
+        }
+        const std::uint32_t from = id(x, y), to = id(tx, ty);
+        if (kind == LinkKind::Wall) {
+          const double ut = sides.wall_tangential_velocity[side_used];
+          const double uwx = side_used >= 2 ? ut : 0.0, uwy = side_used < 2 ? ut : 0.0;
+          const double cu = kCx[q] * uwx + kCy[q] * uwy;
+          walls_.push_back({from, to, std::uint8_t(q), T(-6.0 * kW[q] * cu)});
+        } else if (kind == LinkKind::Inlet) {
+          const InletSpec& in = inlets[inlet];
+          const double along = (in.side < 2 ? y : x) + 0.5;
+          const double sn = (along - in.start) / (in.end - in.start);
+          const double prof = in.profile == Profile::Poiseuille ? 4.0 * sn * (1.0 - sn) : 1.0;
+          // Unit inflow direction = -outward normal.
+          const double cu = -(kCx[q] * kNormalX[in.side] + kCy[q] * kNormalY[in.side]) * prof;
+          inlets_.push_back(
+              {from, to, std::uint8_t(q), std::uint16_t(inlet), T(-6.0 * kW[q] * cu)});
+        }
+        if (kind == LinkKind::Outlet && flags) {
+          // The convective outlet extrapolates from the two cells inside along the normal; where
+          // one of them is solid (a bed or obstacle reaching the open side), there is no fluid to
+          // extrapolate from, so that link closes as a half-way bounce-back wall instead.
+          const int ix = tx - kNormalX[side_used], iy = ty - kNormalY[side_used];
+          const int jx = ix - kNormalX[side_used], jy = iy - kNormalY[side_used];
+          auto solid = [&](int cx, int cy) {
+            return cx < 0 || cx >= nx || cy < 0 || cy >= ny || flags[id(cx, cy)] != kFluid;
+          };
+          // Pores of a bed cut by the open side are closed too (solid within one cell of the
+          // inner cells): a convective outlet inside a pore throat is unstable (measured: the
+          // fixed-bed scene blew up at the outlet within 1,400 steps), and the paper's open sides
+          // are meant for the flow above the bed.
+          bool near_solid = false;
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx)
+              near_solid = near_solid || (ix + dx >= 0 && ix + dx < nx && iy + dy >= 0 && iy + dy < ny &&
+                                          flags[id(ix + dx, iy + dy)] != kFluid);
+          if (near_solid || solid(ix, iy) || solid(jx, jy)) {
+            walls_.push_back({from, to, std::uint8_t(q), T(0)});
+            continue;
+          }
+        }
+        if (kind == LinkKind::Outlet) {
+          const int ix = tx - kNormalX[side_used], iy = ty - kNormalY[side_used];
+          outlets_.push_back({to, id(ix, iy),
+                              id(ix - kNormalX[side_used], iy - kNormalY[side_used]),
+                              std::uint8_t(kOpp[q]),
+                              std::int8_t(kNormalX[side_used]), std::int8_t(kNormalY[side_used])});
+        }
+      }
+    }
+  outlet_prev_.assign(outlets_.size(), T(0));
+  outlet_grad_.assign(outlets_.size(), T(0));
+}
+
+template <class T>
+void DomainBoundary<T>::apply(Lattice<T>& lat, std::span<const double> u_peak) {
+  ensure(lat.nx() == nx_ && lat.ny() == ny_, "DomainBoundary::apply: lattice size mismatch");
+  ensure(u_peak.size() == n_inlets_, "DomainBoundary::apply: one peak velocity per inlet");
+  if (periodic_x_ || periodic_y_) wrap_periodic(lat, periodic_x_, periodic_y_);
+  T* src[kQ];
+  for (int q = 0; q < kQ; ++q) src[q] = lat.src(q);
+  for (const Link& l : walls_) src[kOpp[l.q]][l.to] = src[l.q][l.from] + l.coef;
+  for (const InletLink& l : inlets_)
+    src[kOpp[l.q]][l.to] = src[l.q][l.from] + l.coef * T(u_peak[l.inlet]);
+  const double cs = std::sqrt(kCs2);
+  for (std::size_t k = 0; k < outlets_.size(); ++k) {
+    const OutletLink& l = outlets_[k];
+    // Inner value extrapolated with a low-pass filtered gradient G (time constant 1/alpha =
+    // 100 steps): a steady gradient (Poiseuille pressure gradient) passes the outlet, while
+    // for a passing pulse the time integral of the gradient vanishes, so G stays ~0 and the
+    // outlet acts as the plain convective copy (which absorbs acoustic pulses).
+    constexpr double kAlpha = 0.01;
+    const T f1 = src[l.q_slot][l.inner], f2 = src[l.q_slot][l.inner2];
+    if (!outlet_started_) {
+      outlet_grad_[k] = T(0);
+      outlet_prev_[k] = f1;  // start from zero gradient
+    }
+    outlet_grad_[k] += T(kAlpha) * ((f1 - f2) - outlet_grad_[k]);
+    const T f_in = f1 + outlet_grad_[k];
+    double rho = 0, jx = 0, jy = 0;
+    for (int q = 0; q < kQ; ++q) {
+      const double f = src[q][l.inner];
+      rho += f;
+      jx += kCx[q] * f;
+      jy += kCy[q] * f;
+    }
+    const double ux = jx / rho, uy = jy / rho;
+    const double lambda = std::max(0.0, ux * l.nx + uy * l.ny + cs);
+    const double cbc = (double(outlet_prev_[k]) + lambda * double(f_in)) / (1.0 + lambda);
+    const int qs = l.q_slot;
+    const double cu = kCx[qs] * ux + kCy[qs] * uy;
+    const double feq0 = kW[qs] * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * (ux * ux + uy * uy));
+    const T v = T((1.0 - kappa_) * cbc + kappa_ * feq0);
+    src[l.q_slot][l.to] = v;
+    outlet_prev_[k] = v;
+  }
+  outlet_started_ = true;
+}
+
+template <class T>
+std::size_t DomainBoundary<T>::bytes_allocated() const {
+  return walls_.capacity() * sizeof(Link) + inlets_.capacity() * sizeof(InletLink) +
+         outlets_.capacity() * sizeof(OutletLink) +
+         (outlet_prev_.capacity() + outlet_grad_.capacity()) * sizeof(T);
+}
+
+template <class T>
+void SolidLinks<T>::build(const Lattice<T>& lat) {
+  links_.clear();
+  const int nx = lat.nx(), ny = lat.ny();
+  const std::uint8_t* fl = lat.flags();
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x) {
+      if (fl[lat.idx(x, y)] != kFluid) continue;
+      for (int q = 1; q < kQ; ++q) {
+        const int tx = x + kCx[q], ty = y + kCy[q];
+        if (tx < 0 || tx >= nx || ty < 0 || ty >= ny) continue;
+        if (fl[lat.idx(tx, ty)] == kFluid) continue;
+        links_.push_back({std::uint32_t(lat.idx(x, y)), std::uint32_t(lat.idx(tx, ty)),
+                          std::uint8_t(q)});
+      }
+    }
+}
+
+template <class T>
+void SolidLinks<T>::apply(Lattice<T>& lat) const {
+  T* src[kQ];
+  for (int q = 0; q < kQ; ++q) src[q] = lat.src(q);
+  for (const Link& l : links_) src[kOpp[l.q]][l.to] = src[l.q][l.from];
+}
+
+template <class T>
+void mark_solid(Lattice<T>& lat, const std::function<bool(double, double)>& inside) {
+  for (int y = 0; y < lat.ny(); ++y)
+    for (int x = 0; x < lat.nx(); ++x)
+      if (inside(x + 0.5, y + 0.5)) lat.flags()[lat.idx(x, y)] = kSolid;
+}
+
+template class DomainBoundary<float>;
+template class DomainBoundary<double>;
+template class SolidLinks<float>;
+template class SolidLinks<double>;
+template void mark_solid<float>(Lattice<float>&, const std::function<bool(double, double)>&);
+template void mark_solid<double>(Lattice<double>&, const std::function<bool(double, double)>&);
+
+}  // namespace je::lbm

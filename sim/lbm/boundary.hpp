@@ -1,0 +1,143 @@
+#pragma once
+// [SECTION] Domain boundaries and fixed solids as static link lists (built once, applied
+// before each fused kernel: the "pre-stream fill" of sim/lbm/lattice.hpp).
+//
+// A link is (fluid cell x_f, direction i) with x_f + c_i outside the fluid. It writes the
+// ghost slot src_{opp i}(x_f + c_i) that the kernel pulls into x_f. Cost: O(boundary length),
+// independent of the bulk; 12-16 B per link.
+//
+//  * Wall (half-way bounce-back, He et al. 1997 J. Stat. Phys. 87:115; wall half-way between
+//    the last cell centre and the halo): src_opp(x_f + c_i) = src_i(x_f) - 6 w_i rho0 c_i.u_w,
+//    u_w the (tangential) wall velocity of the side, 0 by default. rho_w = rho0 = 1: this keeps
+//    the wall term linear and the inflow rate independent of the local pressure (Ladd 1994).
+//  * Inlet segment (velocity by the same moving-wall bounce-back): u_w = u_peak * profile(s)
+//    pointing into the domain, s in (0,1) the position of the cell centre of x_f across the
+//    segment, profile 4s(1-s) (Poiseuille) or 1 (Uniform). Mass inflow per cell = rho0 u_w
+//    exactly. The caller passes the current peak velocity per inlet (ramps are its business).
+//  * Outlet: convective (Orlanski/Sommerfeld-type) condition on the populations, Lou, Guo & Shi
+//    2013 (PRE 87:063301, "CBC"; Yang 2013), d f/dt + U d f/dn = 0, discretised implicitly:
+//        f_halo^new = (f_halo^old + lambda f_int^new) / (1 + lambda),
+//    f_int the post-collision value of the cell next to the halo cell along the inner normal.
+//    We take lambda = max(0, u_n + c_s) (local outward normal velocity plus the sound speed):
+//    outgoing acoustic waves then leave at their own speed, which is what keeps a pressure
+//    pulse from reflecting (a fixed-pressure outlet reflects it with coefficient -1, plain
+//    zero-gradient copying partially). Entrainment / backflow (u_n < 0) stays stable: lambda
+//    stays >= c_s - |u| > 0 for Ma < 1 and the update is an average of bounded values.
+//    A purely convective outlet has no pressure reference: in steady state it is a
+//    zero-gradient outlet, which imposes d rho/dn = 0 and so cannot carry the Poiseuille
+//    pressure gradient of a channel; with a velocity inlet mass then accumulates forever
+//    (measured: outflow 76 % of inflow). So the result is blended with the equilibrium at
+//    rho0 and the inner velocity, f = (1 - kappa) f_cbc + kappa f^eq(rho0, u_inner): a
+//    partially non-reflecting outlet in the spirit of Poinsot & Lele 1992 (J. Comput. Phys.
+//    101:104), whose relaxation pins the mean pressure while reflecting only O(kappa) of an
+//    acoustic wave. Keeps one T per link of state (the previous halo value).
+//  * Periodic: wrap_periodic() (collision.hpp) is called by apply() first; links of the other
+//    kinds then overwrite the halo slots they own.
+//  * Corners / segment ends: a link whose target lies outside two sides (a halo corner) takes
+//    the kind of higher priority Wall > Inlet > Outlet > Periodic, so a wall always closes a
+//    corner (no-slip corner) and each (x_f, i) gets exactly one link; an inlet link exists iff
+//    the cell centre of x_f lies in [start, end) of the segment, so a nozzle in a wall meets
+//    the wall without gaps or double links.
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "sim/lbm/lattice.hpp"
+
+namespace je::lbm {
+
+enum class SideKind { Wall, Outlet, Periodic };
+struct SideSpec {
+  SideKind left = SideKind::Wall, right = SideKind::Wall, bottom = SideKind::Wall,
+           top = SideKind::Wall;
+  // Tangential velocity of each wall side (lattice units; +x for bottom/top, +y for
+  // left/right), indexed like InletSpec::side. Couette flow, lid-driven cavity.
+  double wall_tangential_velocity[4] = {0, 0, 0, 0};
+  // Outlet pressure anchoring kappa in [0, 1]: blend of the convective value with
+  // f^eq(rho0, u_inner) (see the outlet notes above). 0 = purely convective (mass level
+  // drifts), 1 = fixed-pressure outlet (reflects acoustic waves fully).
+  double outlet_pressure_relaxation = 0.001;
+};
+
+enum class Profile { Poiseuille, Uniform };
+struct InletSpec {
+  int side = 3;             // 0 left, 1 right, 2 bottom, 3 top
+  double start = 0, end = 0;  // cell-face coordinate range along the side (x for bottom/top)
+  Profile profile = Profile::Poiseuille;
+};
+
+template <class T>
+class DomainBoundary {
+ public:
+  // flags (with halo, may be null): cells flagged solid get no links. Throws je::InputError
+  // for unpaired periodic sides, inlets on periodic sides or outside the side.
+  void build(int nx, int ny, const SideSpec& sides, const std::vector<InletSpec>& inlets,
+             const std::uint8_t* flags = nullptr);
+  // Pre-stream fill. inlet_peak_velocity_lu[k] is the current peak speed of inlet k (>= 0
+  // flows into the domain). Not thread-parallel: O(perimeter).
+  void apply(Lattice<T>& lat, std::span<const double> inlet_peak_velocity_lu);
+
+  std::size_t wall_links() const { return walls_.size(); }
+  std::size_t inlet_links() const { return inlets_.size(); }
+  std::size_t outlet_links() const { return outlets_.size(); }
+  std::size_t inlet_count() const { return n_inlets_; }
+  std::size_t bytes_allocated() const;
+
+ private:
+  struct Link {          // bounce-back: src_opp(q)[to] = src_q[from] + coef
+    std::uint32_t from, to;
+    std::uint8_t q;
+    T coef;
+  };
+  struct InletLink {     // src_opp(q)[to] = src_q[from] + coef * u_peak[inlet]
+    std::uint32_t from, to;
+    std::uint8_t q;
+    std::uint16_t inlet;
+    T coef;
+  };
+  struct OutletLink {    // convective outflow into slot (opp(q), to) from cell `inner`
+    std::uint32_t to, inner, inner2;  // halo slot, 1 and 2 cells inward along the normal
+    std::uint8_t q_slot;
+    std::int8_t nx, ny;  // outward normal
+  };
+  int nx_ = 0, ny_ = 0;
+  bool periodic_x_ = false, periodic_y_ = false, outlet_started_ = false;
+  double kappa_ = 0.05;
+  std::size_t n_inlets_ = 0;
+  std::vector<Link> walls_;
+  std::vector<InletLink> inlets_;
+  std::vector<OutletLink> outlets_;
+  std::vector<T> outlet_prev_;
+  std::vector<T> outlet_grad_;  // low-pass filtered inner gradient per outlet link
+};
+
+// Half-way bounce-back around cells flagged kSolid inside [0,nx)x[0,ny) (fixed staircase
+// geometry). Links to halo cells are DomainBoundary's business. 12 B per link.
+template <class T>
+class SolidLinks {
+ public:
+  void build(const Lattice<T>& lat);
+  void apply(Lattice<T>& lat) const;
+  std::size_t links() const { return links_.size(); }
+  std::size_t bytes_allocated() const { return links_.capacity() * sizeof(Link); }
+
+ private:
+  struct Link {
+    std::uint32_t from, to;
+    std::uint8_t q;
+  };
+  std::vector<Link> links_;
+};
+
+// Flags every cell whose centre (x + 0.5, y + 0.5) (lattice units) satisfies inside() as kSolid.
+template <class T>
+void mark_solid(Lattice<T>& lat, const std::function<bool(double x, double y)>& inside);
+
+extern template class DomainBoundary<float>;
+extern template class DomainBoundary<double>;
+extern template class SolidLinks<float>;
+extern template class SolidLinks<double>;
+
+}  // namespace je::lbm

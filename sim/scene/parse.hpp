@@ -1,0 +1,23 @@
+#pragma once
+// [SECTION] Scene parsing and validation: TOML (toml++) -> SceneSpec.
+// Every error is one je::InputError naming file:line, the dotted key and, for a typo, the
+// nearest valid key. Nothing is written by parsing.
+#include <string>
+#include <vector>
+
+#include "sim/scene/spec.hpp"
+
+namespace je::scene {
+
+// Parse `path`, apply `--set section.key=value` overrides (validated like file values),
+// validate everything that does not need other files. Throws InputError.
+SceneSpec load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// Same from a string (tests); `name` stands in for the file name in messages.
+SceneSpec parse_scene_text(const std::string& text, const std::string& name,
+                           const std::vector<std::string>& overrides = {});
+
+// Levenshtein nearest of `key` in `candidates` ("" if none is close).
+std::string nearest_key(const std::string& key, const std::vector<std::string>& candidates);
+
+}  // namespace je::scene

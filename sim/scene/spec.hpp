@@ -1,0 +1,146 @@
+#pragma once
+// [SECTION] SceneSpec: a scene file as plain data, SI units, validated (see parse.cpp).
+// The key names are the public scene-file contract documented in README.md "Scene format".
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/core/core.hpp"
+#include "sim/scene/effects.hpp"
+
+namespace je::scene {
+
+enum class Side : int { Left = 0, Right = 1, Bottom = 2, Top = 3 };
+enum class SideKind { Wall, Outlet, Periodic };
+enum class Collision { Bgk, Trt, Mrt };
+enum class Precision { Double, Float };
+enum class Profile { Poiseuille, Uniform };
+enum class WallScheme { Bouzidi, Simple };
+
+struct InletSpec {
+  Side side = Side::Top;
+  double center = 0;      // m, along the side (x for top/bottom, y for left/right)
+  double width = 0;       // m
+  Profile profile = Profile::Poiseuille;
+  double velocity = 0;    // peak velocity, m/s (into the domain)
+  double ramp = 0;        // m/s^2, after ramp_start
+  double ramp_start = 0;  // s
+  double smooth_start = 0;  // s, time constant of the smooth start (0 = off)
+  // Peak velocity at time t (m/s): smooth start  u0 (1 - exp(-t/ts))-like ramp-in, then
+  // a linear ramp after ramp_start (paper Section 4.2: 0.45 m/s + 0.02 m/s^2 t).
+  double peak_at(double t) const;
+  double max_over(double duration) const { return peak_at(duration) > velocity ? peak_at(duration) : velocity; }
+};
+
+struct ObstacleSpec {
+  Vec2 center;    // m
+  double radius;  // m
+};
+
+struct GrainSpec {  // an explicit [[grain]] entry
+  Vec2 center, velocity;
+  double radius = 0, angular_velocity = 0;
+};
+
+struct FluidSpec {
+  double density = 1000;        // kg/m^3
+  double viscosity = 1e-6;      // m^2/s (kinematic)
+  Collision collision = Collision::Mrt;
+  double lattice_speed = 10;    // m/s; dt = dx / lattice_speed
+  Precision precision = Precision::Double;
+  double trt_magic = 0.25;      // TRT Lambda
+  double s_e = 1.64, s_eps = 1.54, s_q = 1.9;  // MRT rates (Lallemand & Luo 2000)
+  bool mrt_magic_sq = false;    // s_q = 8(2 - s_nu)/(8 - s_nu)
+  Vec2 body_force;              // m/s^2 uniform acceleration of the fluid (Guo forcing)
+  double initial_velocity = 0;  // m/s, uniform x velocity at t = 0 (tests, Galilean checks)
+};
+
+struct ContactSpec {
+  double kn = 1.1e5;              // N/m per m depth
+  double ks = 1.1e5;              // N s/m per m depth (viscous shear regularisation)
+  std::optional<double> eta_n;    // N s/m per m depth
+  double restitution = 0.5;       // used when eta_n is not given
+  double friction = 0.3;          // Coulomb mu
+  double rolling_friction = 0;    // mu_omega (needs effect rolling_friction)
+  double rolling_viscosity = 0;   // k_omega
+};
+
+struct GrainsSpec {
+  // generated bed ([grains] mean_diameter ...), or explicit [[grain]] entries, or a bed file
+  double mean_diameter = 0;   // m (0 = not generated)
+  double polydispersity = 1;  // Dmax/Dmin
+  double bed_height = 0;      // m
+  double density = 2650;      // kg/m^3
+  std::string bed_file;       // grains.bed: moving grains loaded from a bed file
+  std::vector<GrainSpec> list;
+  ContactSpec contact;
+  double hydraulic_radius_factor = 0.8;
+  double dt_safety = 50;      // DEM steps per contact duration
+  double settle_time = 0;     // s of grains-only settling before the fluid starts (onset scenes)
+};
+
+struct CouplingSpec {
+  WallScheme wall = WallScheme::Bouzidi;
+  int max_subcycles = 2;               // paper: 2
+  double max_cell_fraction = 0.5;      // guard: grain displacement per LBM step / dx
+};
+
+struct OutputSpec {
+  double every = 0;                     // s (0 = only at the end)
+  std::vector<std::string> fields;      // derived fields to compute: speed pressure vorticity shear
+  std::vector<std::string> frames;      // fields to render as PNG frames
+  std::vector<std::string> series;      // named series: centreline profiles halfwidth energy trajectories surface grains
+  bool snapshots = false;
+  bool vtk = false;
+  int frame_width = 1024, frame_height = 768;
+  bool arrows = false;
+  std::vector<std::uint32_t> track;     // grain ids for trajectories (empty: all if <= 20)
+};
+
+struct OnsetSpec {
+  double threshold = 0.1;     // displacement / own diameter counted as "moved"
+  bool stop_at_onset = false;
+  int record = 5;             // number of first movers recorded
+};
+
+struct AnalysisSpec {
+  std::string kind;                 // "" | "free_jet" | "impinging_jet"
+  double jet_height = 0;            // H (m): nozzle height above the surface (impinging)
+  double prominence = 0.25;         // fraction of D_mean above the local mean surface
+  std::vector<double> profile_heights;  // m below the nozzle for jet profiles
+  double fit_from = 0, fit_to = 0;  // m: self-similar range for fits (0 = automatic)
+};
+
+struct SceneSpec {
+  std::string file;           // where it came from (for messages)
+  std::string name;
+  EffectSet effects;
+  double duration = 0;        // s
+  std::uint64_t seed = 1;
+  double lx = 0, ly = 0, dx = 0;  // m
+  FluidSpec fluid;
+  std::array<SideKind, 4> sides{SideKind::Wall, SideKind::Wall, SideKind::Wall, SideKind::Wall};
+  std::vector<InletSpec> inlets;
+  std::vector<ObstacleSpec> obstacles;
+  std::string obstacle_bed;   // obstacles.bed: fixed bed from a bed file
+  GrainsSpec grains;
+  Vec2 gravity;               // m/s^2
+  CouplingSpec coupling;
+  OutputSpec output;
+  OnsetSpec onset;
+  AnalysisSpec analysis;
+  std::vector<std::string> overrides;  // "--set" echo
+
+  bool has(Effect e) const { return effects.has(e); }
+};
+
+const char* name_of(Collision c);
+const char* name_of(Precision p);
+const char* name_of(SideKind k);
+const char* name_of(Side s);
+const char* name_of(Profile p);
+const char* name_of(WallScheme w);
+
+}  // namespace je::scene

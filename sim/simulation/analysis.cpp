@@ -1,0 +1,352 @@
+// Analysis: series at output cadence and the end-of-run analyses, written as tables + JSON.
+#include "sim/simulation/analysis.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "sim/dem/disks.hpp"
+#include "sim/dem/surface.hpp"
+#include "sim/probe/first_motion.hpp"
+#include "sim/probe/free_jet.hpp"
+#include "sim/probe/impinging_jet.hpp"
+#include "sim/simulation/simulation.hpp"
+
+namespace je::sim {
+
+using scene::Effect;
+
+Analysis::Analysis(const scene::SceneSpec& s, const units::Preflight& p, const DiskSet& fixed,
+                   const std::vector<double>& settled_x, const std::vector<double>& settled_y,
+                   const std::vector<double>& grain_r)
+    : s_(s), p_(p), fx_(fixed.x), fy_(fixed.y), fr_(fixed.r), sx_(settled_x), sy_(settled_y), sr_(grain_r) {
+  auto want = [&](const char* n) {
+    return std::find(s.output.series.begin(), s.output.series.end(), n) != s.output.series.end();
+  };
+  if (s.has(Effect::Fluid) && (want("inlet") || want("mass")))
+    series_.emplace("inlet", io::CsvTable({"t_s", "inlet_peak_velocity_m_per_s", "inflow_kg_per_m_s",
+                                            "outflow_kg_per_m_s", "fluid_mass_lattice"}));
+  if (s.has(Effect::Grains) && (want("energy") || want("grains")))
+    series_.emplace("energy", io::CsvTable({"t_s", "kinetic_energy_J_per_m", "max_overlap_over_radius"}));
+  if (s.has(Effect::Grains) && want("trajectories")) {
+    series_.emplace("trajectories", io::CsvTable({"t_s", "id", "x_m", "y_m", "vx_m_per_s", "vy_m_per_s",
+                                                  "omega_rad_per_s"}));
+    track_ = s.output.track;
+    if (track_.empty() && sr_.size() <= 20)
+      for (std::uint32_t i = 0; i < sr_.size(); ++i) track_.push_back(i);
+  }
+  if (s.has(Effect::Obstacles) && want("grains"))
+    series_.emplace("fixed_forces", io::CsvTable({"t_s", "total_fx_N_per_m", "total_fy_N_per_m"}));
+
+  const double H = s.analysis.jet_height > 0 ? s.analysis.jet_height : s.ly;
+  const double axis = s.inlets.empty() ? s.lx / 2 : s.inlets[0].center;
+  // surface of the (fixed) bed and its prominent grains, once
+  if (!fx_.empty()) {
+    io::Json dummy;
+    surface(fx_, fy_, fr_, prominent_fixed_, dummy, "fixed");
+  }
+  if (s.has(Effect::Grains) && !sx_.empty()) {
+    io::Json dummy;
+    surface(sx_, sy_, sr_, prominent_grains_, dummy, "grains");
+    std::vector<double> d(sr_.size());
+    for (std::size_t i = 0; i < d.size(); ++i) d[i] = 2 * sr_[i];
+    onset_ = std::make_unique<probe::FirstMotionDetector>(sx_, sy_, d, s.onset.threshold, axis, H,
+                                                          std::size_t(s.onset.record));
+    onset_check_every_ = 1e-3;  // s between displacement checks (persistence: 3 checks)
+  }
+}
+
+Analysis::~Analysis() = default;
+
+void Analysis::sample(const SeriesSample& m) {
+  if (auto it = series_.find("inlet"); it != series_.end())
+    it->second.row({m.t, m.inlet_velocity, m.inflow, m.outflow, m.mass});
+  if (auto it = series_.find("energy"); it != series_.end())
+    it->second.row({m.t, m.kinetic_energy, m.max_overlap});
+  if (auto it = series_.find("trajectories"); it != series_.end() && m.disks)
+    for (auto id : track_)
+      if (id < m.disks->size())
+        it->second.row({m.t, double(id), m.disks->x[id], m.disks->y[id], m.disks->vx[id], m.disks->vy[id],
+                        m.disks->omega[id]});
+  if (auto it = series_.find("fixed_forces"); it != series_.end() && m.fixed_fx) {
+    double sx = 0, sy = 0;
+    for (std::size_t i = 0; i < m.fixed_fx->size(); ++i) {
+      sx += (*m.fixed_fx)[i];
+      sy += (*m.fixed_fy)[i];
+    }
+    it->second.row({m.t, sx, sy});
+  }
+}
+
+bool Analysis::update_onset(double t, const double* x, const double* y, double inlet_velocity) {
+  if (!onset_ || t - last_onset_check_ < onset_check_every_) return false;
+  last_onset_check_ = t;
+  std::size_t before = onset_->movers().size();
+  onset_->update(t, x, y, inlet_velocity);
+  return before == 0 && !onset_->movers().empty();
+}
+
+std::vector<std::size_t> Analysis::mover_ids() const {
+  std::vector<std::size_t> v;
+  if (onset_)
+    for (auto& m : onset_->movers()) v.push_back(m.id);
+  return v;
+}
+
+SurfaceResult find_surface(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& r,
+                           double x_end, double mean_diameter, double prominence_fraction, double axis_x,
+                           double half_range) {
+  DiskView v;
+  v.n = x.size();
+  v.x = x.data();
+  v.y = y.data();
+  v.r = r.data();
+  dem::SurfaceSpec sp;
+  sp.x_begin = 0;
+  sp.x_end = x_end;
+  sp.mean_diameter = mean_diameter;
+  sp.prominence_fraction = prominence_fraction;
+  sp.axis_x = axis_x;
+  sp.half_range = half_range;
+  SurfaceResult out;
+  if (v.n == 0) return out;
+  auto s = dem::detect_surface(v, sp);
+  double sum = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < s.xs.size(); ++i) {
+    double e = std::isfinite(s.elevation[i]) ? s.elevation[i] : std::nan("");
+    out.profile_x.push_back(s.xs[i]);
+    out.profile_y.push_back(e);
+    if (std::isfinite(e)) { sum += e; ++n; }
+  }
+  out.mean_elevation = n ? sum / n : 0;
+  for (auto& g : s.grains) {
+    out.surface_ids.push_back(g.id);
+    out.prominence.push_back(g.prominence);
+  }
+  for (auto& g : s.prominent) out.prominent.push_back(g.id);
+  return out;
+}
+
+// Surface grains, elevation profile and prominent grains (dem/surface.hpp), written as tables.
+void Analysis::surface(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& r,
+                       std::vector<std::size_t>& prominent, io::Json& out, const char* what) {
+  const double H = s_.analysis.jet_height > 0 ? s_.analysis.jet_height : s_.ly;
+  const double axis = s_.inlets.empty() ? s_.lx / 2 : s_.inlets[0].center;
+  double dmean = 0;
+  for (double ri : r) dmean += 2 * ri;
+  dmean /= std::max<std::size_t>(1, r.size());
+  auto surf = find_surface(x, y, r, s_.lx, dmean, s_.analysis.prominence, axis, H);
+  prominent = surf.prominent;
+  surface_ids_ = surf.surface_ids;
+  surface_x_ = surf.profile_x;
+  surface_top_ = surf.profile_y;
+  io::CsvTable prof({"x_m", "x_over_H", "surface_elevation_m"});
+  for (std::size_t i = 0; i < surf.profile_x.size(); ++i)
+    prof.row({surf.profile_x[i], (surf.profile_x[i] - axis) / H, surf.profile_y[i]});
+  tables_.insert_or_assign(std::string("surface_elevation_") + what, prof);
+  io::CsvTable g({"id", "x_m", "y_m", "radius_m", "top_m", "prominence_m", "prominent"});
+  for (std::size_t k = 0; k < surf.surface_ids.size(); ++k) {
+    auto id = surf.surface_ids[k];
+    bool pr = std::find(prominent.begin(), prominent.end(), id) != prominent.end();
+    g.row({double(id), x[id], y[id], r[id], y[id] + r[id], surf.prominence[k], pr ? 1.0 : 0.0});
+  }
+  tables_.insert_or_assign(std::string("surface_grains_") + what, g);
+  out["surface_grains"] = surf.surface_ids.size();
+  out["prominent_ids"] = prominent;
+  io::Json px = io::Json::array();
+  for (auto id : prominent) px.push_back((x[id] - axis) / H);
+  out["prominent_x_over_H"] = px;
+  out["mean_surface_m"] = surf.mean_elevation;
+}
+
+// ---------------------------------------------------------------------------------------
+void Analysis::free_jet(const FluidFields& f, io::Json& out) {
+  const auto& in = s_.inlets[0];
+  probe::CellField speed{f.speed, f.nx, f.ny, f.dx};
+  probe::JetGeometry geo{in.center, s_.ly, in.width};
+  const double hmax = s_.ly - 2 * f.dx;
+  std::vector<double> hs;
+  for (double h = f.dx; h < hmax; h += f.dx) hs.push_back(h);
+  auto smp = probe::sample_free_jet(speed, probe::JetVelocity::Speed, geo, hs, std::min(in.center, s_.lx - in.center) - f.dx);
+  double h0 = s_.analysis.fit_from > 0 ? s_.analysis.fit_from : 4 * in.width;
+  double h1 = s_.analysis.fit_to > 0 ? s_.analysis.fit_to : 0.75 * s_.ly;
+  auto a = probe::analyse_free_jet(smp, in.velocity, in.width, s_.fluid.viscosity, h0, h1);
+  out["reference"] = "Bickley 1937 plane jet; paper eqs. (2)-(5); validation.md section 5";
+  out["fit_range_m"] = std::vector<double>{h0, h1};
+  out["exponent"] = a.exponent;
+  out["exponent_se"] = a.exponent_se;
+  out["exponent_theory"] = -1.0 / 3.0;
+  out["lambda_m"] = a.lambda;
+  out["lambda_over_b"] = a.lambda / in.width;
+  out["lambda_halfwidth_m"] = a.lambda_half_width;
+  out["Re_j"] = a.Re_j;
+  out["U_j_mean_m_per_s"] = a.U_j;
+  out["K_mean_m3_per_s2"] = a.K_mean;
+  out["K_exit_poiseuille_m3_per_s2"] = a.K_exit_poiseuille;
+  out["nu_from_decay_m2_per_s"] = a.nu_from_decay;
+  out["rms_rel_dev_eq2_poiseuille"] = a.rms_rel_eq2;
+  out["rms_rel_dev_eq3_uniform"] = a.rms_rel_eq3;
+  out["rms_rel_dev_eq4_round"] = a.rms_rel_eq4;
+  out["rms_rel_dev_eq5_halfwidth"] = a.rms_rel_eq5;
+  out["collapse_rms"] = a.collapse_rms;
+  scalars_.push_back({"free_jet.exponent", a.exponent});
+  scalars_.push_back({"free_jet.lambda_m", a.lambda});
+  scalars_.push_back({"free_jet.collapse_rms", a.collapse_rms});
+  io::CsvTable c({"h_m", "u_m_m_per_s", "u_eq2_m_per_s", "u_eq3_m_per_s", "u_eq4_m_per_s", "u_bickley_m_per_s",
+                  "half_width_m", "half_width_eq5_m"});
+  for (std::size_t i = 0; i < a.h.size(); ++i)
+    c.row({a.h[i], a.u_m[i], a.u_eq2[i], a.u_eq3[i], a.u_eq4[i], a.u_bickley[i], a.half_width[i], a.half_width_eq5[i]});
+  tables_.insert_or_assign("centreline", c);
+  // profiles at several heights
+  std::vector<double> heights = s_.analysis.profile_heights;
+  if (heights.empty())
+    for (double frac : {0.1, 0.2, 0.3, 0.45, 0.6, 0.75}) heights.push_back(frac * s_.ly);
+  auto ps = probe::sample_free_jet(speed, probe::JetVelocity::Speed, geo, heights,
+                                   std::min(in.center, s_.lx - in.center) - f.dx);
+  std::vector<std::string> cols = {"x_minus_axis_m"};
+  for (double h : ps.h) {
+    char b[64];
+    std::snprintf(b, sizeof b, "u_at_h_%.4g_m_m_per_s", h);
+    cols.push_back(b);
+  }
+  io::CsvTable pr(cols);
+  for (std::size_t p = 0; p < ps.offsets.size(); ++p) {
+    std::vector<double> row = {ps.offsets[p]};
+    for (std::size_t k = 0; k < ps.h.size(); ++k) row.push_back(ps.profiles[k][p]);
+    pr.row(row);
+  }
+  tables_.insert_or_assign("profiles", pr);
+  io::CsvTable hw({"h_m", "half_width_m"});
+  for (std::size_t i = 0; i < smp.h.size(); ++i) hw.row({smp.h[i], smp.half_width[i]});
+  tables_.insert_or_assign("halfwidth", hw);
+  io::CsvTable col({"y_over_b_half", "u_over_u_m"});
+  for (std::size_t i = 0; i < a.collapse_eta.size(); ++i) col.row({a.collapse_eta[i], a.collapse_u[i]});
+  tables_.insert_or_assign("collapse", col);
+}
+
+void Analysis::impinging(const FluidFields& f, const std::vector<double>* ffx, const std::vector<double>* ffy,
+                         io::Json& out) {
+  const auto& in = s_.inlets[0];
+  const double H = s_.analysis.jet_height > 0 ? s_.analysis.jet_height : s_.ly;
+  const double axis = in.center;
+  probe::CellField speed{f.speed, f.nx, f.ny, f.dx}, pressure{f.pressure, f.nx, f.ny, f.dx},
+      shear{f.shear, f.nx, f.ny, f.dx};
+  probe::JetGeometry geo{axis, s_.ly, in.width};
+  const double Uj = 2.0 / 3.0 * in.peak_at(1e30 > 0 ? s_.duration : 0);
+  auto cl = probe::sample_impinging_centreline(speed, probe::JetVelocity::Speed, geo, H, Uj, 200);
+  io::CsvTable c({"h_m", "h_over_H", "u_m_per_s", "u_eq6_m_per_s"});
+  for (std::size_t i = 0; i < cl.h.size(); ++i) c.row({cl.h[i], cl.h_over_H[i], cl.u[i], cl.u_eq6[i]});
+  tables_.insert_or_assign("impinging_centreline", c);
+  out["reference"] = "paper Section 3.2, Figs. 7-9; eq. (6) Beltaos & Rajaratnam near-wall law";
+  out["H_m"] = H;
+  out["eq6_rms_dev_over_Uj"] = cl.rms_dev_eq6;
+  if (surface_x_.empty()) return;
+  auto sp = probe::sample_surface_profiles(speed, pressure, shear, surface_x_, surface_top_, 1.5 * f.dx, axis, H);
+  io::CsvTable prof({"x_m", "x_over_H", "y_m", "speed_m_per_s", "pressure_Pa", "shear_stress_Pa"});
+  for (std::size_t i = 0; i < sp.x.size(); ++i)
+    prof.row({sp.x[i], sp.x_over_H[i], sp.y[i], sp.speed[i], sp.pressure[i], sp.shear[i]});
+  tables_.insert_or_assign("surface_profiles", prof);
+  // per surface grain: hydraulic force, max pressure gradient, max shear (paper Fig. 9)
+  std::vector<double> force(fx_.size(), 0.0);
+  if (ffx)
+    for (std::size_t i = 0; i < force.size(); ++i) force[i] = std::hypot((*ffx)[i], (*ffy)[i]);
+  std::vector<double> gx, gy, gr, gf;
+  for (auto id : surface_ids_) {
+    gx.push_back(fx_[id]);
+    gy.push_back(fy_[id]);
+    gr.push_back(fr_[id]);
+    gf.push_back(force[id]);
+  }
+  probe::SurfaceGrains sg;
+  sg.ids = surface_ids_;
+  sg.x = gx;
+  sg.y = gy;
+  sg.r = gr;
+  sg.force = gf;
+  sg.hydraulic_factor = s_.grains.hydraulic_radius_factor;
+  sg.prominent = prominent_fixed_;
+  auto hs = probe::analyse_grain_hot_spots(pressure, shear, sg, axis, H);
+  io::CsvTable g({"id", "x_over_H", "max_pressure_gradient_Pa_per_m", "max_shear_stress_Pa", "hydraulic_force_N_per_m",
+                  "prominent"});
+  for (std::size_t k = 0; k < hs.ids.size(); ++k) {
+    bool pr = std::find(prominent_fixed_.begin(), prominent_fixed_.end(), hs.ids[k]) != prominent_fixed_.end();
+    g.row({double(hs.ids[k]), hs.x_over_H[k], hs.max_grad_p[k], hs.max_shear[k], hs.force[k], pr ? 1.0 : 0.0});
+  }
+  tables_.insert_or_assign("grain_hot_spots", g);
+  out["corr_pressure_gradient_shear"] = hs.corr_gradp_shear;
+  out["corr_pressure_gradient_force"] = hs.corr_gradp_force;
+  out["corr_shear_force"] = hs.corr_shear_force;
+  out["peak_pressure_gradient"] = io::Json::object();
+  out["peak_pressure_gradient"]["id"] = hs.peak_gradp_id;
+  out["peak_pressure_gradient"]["x_over_H"] = hs.peak_gradp_x_over_H;
+  out["peak_shear"]["id"] = hs.peak_shear_id;
+  out["peak_shear"]["x_over_H"] = hs.peak_shear_x_over_H;
+  out["peak_force"]["id"] = hs.peak_force_id;
+  out["peak_force"]["x_over_H"] = hs.peak_force_x_over_H;
+  scalars_.push_back({"bed.corr_shear_force", hs.corr_shear_force});
+  scalars_.push_back({"bed.peak_shear_x_over_H", hs.peak_shear_x_over_H});
+}
+
+io::Json Analysis::results(const FluidFields* f, const std::vector<double>* ffx, const std::vector<double>* ffy,
+                           const dem::Disks* disks, double t) {
+  io::Json r = io::Json::object();
+  scalars_.clear();
+  if (f && s_.analysis.kind == "free_jet") free_jet(*f, r["free_jet"]);
+  if (!fx_.empty()) {
+    io::Json& b = r["fixed_bed"];
+    surface(fx_, fy_, fr_, prominent_fixed_, b, "fixed");
+    if (f && s_.analysis.kind == "impinging_jet") impinging(*f, ffx, ffy, b);
+    if (ffx) {
+      double sx = 0, sy = 0;
+      for (std::size_t i = 0; i < ffx->size(); ++i) {
+        sx += (*ffx)[i];
+        sy += (*ffy)[i];
+      }
+      b["total_hydraulic_force_N_per_m"] = std::vector<double>{sx, sy};
+    }
+  }
+  if (onset_) {
+    io::Json& o = r["onset"];
+    o["threshold_fraction_of_diameter"] = s_.onset.threshold;
+    o["reference_settled"] = s_.grains.settle_time > 0 ? "positions after grains.settle_time of buoyant settling"
+                                                       : "initial positions (settled bed file)";
+    const auto& mv = onset_->movers();
+    o["moved"] = !mv.empty();
+    scalars_.push_back({"onset.moved", mv.empty() ? 0.0 : 1.0});
+    io::Json list = io::Json::array();
+    for (auto& m : mv) {
+      io::Json e = io::Json::object();
+      e["id"] = m.id;
+      e["time_s"] = m.t;
+      e["x_m"] = m.settled_x;
+      e["y_m"] = m.settled_y;
+      e["x_over_H"] = m.x_over_H;
+      e["inlet_velocity_m_per_s"] = m.inlet_velocity;
+      e["displacement_m"] = m.displacement;
+      list.push_back(e);
+    }
+    o["first_movers"] = list;
+    if (!mv.empty()) {
+      scalars_.push_back({"onset.grain_id", double(mv[0].id)});
+      scalars_.push_back({"onset.time_s", mv[0].t});
+      scalars_.push_back({"onset.x_m", mv[0].settled_x});
+      scalars_.push_back({"onset.x_over_H", mv[0].x_over_H});
+      scalars_.push_back({"onset.inlet_velocity_m_per_s", mv[0].inlet_velocity});
+    }
+    io::Json& sj = o["surface"];
+    std::vector<std::size_t> dummy;
+    surface(sx_, sy_, sr_, dummy, sj, "grains");
+  }
+  if (disks) {
+    double vmax = 0;
+    for (std::size_t i = 0; i < disks->size(); ++i) vmax = std::max(vmax, std::hypot(disks->vx[i], disks->vy[i]));
+    r["grains"]["count"] = disks->size();
+    r["grains"]["max_speed_m_per_s"] = vmax;
+    scalars_.push_back({"grains.max_speed_m_per_s", vmax});
+  }
+  r["time_s"] = t;
+  return r;
+}
+
+}  // namespace je::sim

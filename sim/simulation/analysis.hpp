@@ -1,0 +1,88 @@
+#pragma once
+// [SECTION] Analysis: the probes a scene asks for, fed by Simulation at output cadence, and
+// the end-of-run analyses (free jet: paper Figs. 3-5; jet on a bed: Figs. 7-9; onset: Fig. 10-11).
+// Reads only plain arrays (fields in SI, disk coordinates); writes tables and JSON.
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/io/files.hpp"
+#include "sim/io/json.hpp"
+#include "sim/scene/spec.hpp"
+#include "sim/units/preflight.hpp"
+
+namespace je::dem {
+class Disks;
+}
+namespace je::probe {
+class FirstMotionDetector;
+}
+
+namespace je::sim {
+
+struct DiskSet;
+struct FluidFields;
+
+// Surface grains, elevation profile and prominent grains of a disk set (dem/surface.hpp).
+struct SurfaceResult {
+  std::vector<std::size_t> surface_ids;      // by increasing x
+  std::vector<double> prominence;            // m, per surface grain
+  std::vector<std::size_t> prominent;        // ids within (axis - half_range, axis + half_range)
+  std::vector<double> profile_x, profile_y;  // elevation samples (m); NaN where no grain
+  double mean_elevation = 0;                 // m
+};
+SurfaceResult find_surface(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& r,
+                           double x_end, double mean_diameter, double prominence_fraction, double axis_x,
+                           double half_range);
+
+struct SeriesSample {
+  double t = 0, inlet_velocity = 0;
+  double mass = 0, inflow = 0, outflow = 0;  // lattice mass; kg/(m s) per unit depth
+  double kinetic_energy = 0, max_overlap = 0;
+  const std::vector<double>* fixed_fx = nullptr;
+  const std::vector<double>* fixed_fy = nullptr;
+  const dem::Disks* disks = nullptr;
+};
+
+class Analysis {
+ public:
+  Analysis(const scene::SceneSpec& s, const units::Preflight& p, const DiskSet& fixed,
+           const std::vector<double>& settled_x, const std::vector<double>& settled_y,
+           const std::vector<double>& grain_r);
+  ~Analysis();
+
+  void sample(const SeriesSample& smp);
+  bool update_onset(double t, const double* x, const double* y, double inlet_velocity);
+  std::vector<std::size_t> mover_ids() const;
+  const std::vector<std::size_t>& prominent_fixed() const { return prominent_fixed_; }
+  const std::vector<std::size_t>& prominent_grains() const { return prominent_grains_; }
+
+  std::map<std::string, io::CsvTable> series() const { return series_; }
+  std::map<std::string, io::CsvTable> tables() const { return tables_; }
+  io::Json results(const FluidFields* f, const std::vector<double>* fixed_fx, const std::vector<double>* fixed_fy,
+                   const dem::Disks* disks, double t);
+  // flat scalar results (results.tsv), filled by results()
+  const std::vector<std::pair<std::string, double>>& scalars() const { return scalars_; }
+
+ private:
+  void free_jet(const FluidFields& f, io::Json& out);
+  void impinging(const FluidFields& f, const std::vector<double>* fx, const std::vector<double>* fy, io::Json& out);
+  void surface(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& r,
+               std::vector<std::size_t>& prominent, io::Json& out, const char* what);
+
+  const scene::SceneSpec& s_;
+  const units::Preflight& p_;
+  std::vector<double> fx_, fy_, fr_;  // fixed disks
+  std::vector<double> sx_, sy_, sr_;  // grains (settled)
+  std::vector<std::size_t> prominent_fixed_, prominent_grains_;
+  std::vector<std::size_t> surface_ids_;
+  std::vector<double> surface_x_, surface_top_;
+  std::unique_ptr<probe::FirstMotionDetector> onset_;
+  double onset_check_every_ = 0, last_onset_check_ = -1;
+  std::map<std::string, io::CsvTable> series_, tables_;
+  std::vector<std::pair<std::string, double>> scalars_;
+  std::vector<std::uint32_t> track_;
+};
+
+}  // namespace je::sim

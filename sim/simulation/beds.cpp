@@ -1,0 +1,106 @@
+// Disk sources of a scene: explicit lists, bed files, generated beds.
+#include <cmath>
+#include <filesystem>
+
+#include "sim/dem/bed.hpp"
+#include "sim/dem/bed_io.hpp"
+#include "sim/simulation/simulation.hpp"
+
+namespace fs = std::filesystem;
+
+namespace je::sim {
+
+namespace {
+std::string resolve(const scene::SceneSpec& s, const std::string& file) {
+  fs::path p(file);
+  if (p.is_absolute() || fs::exists(p)) return p.string();
+  fs::path rel = fs::path(s.file).parent_path() / p;
+  return rel.string();
+}
+
+void check_inside(const scene::SceneSpec& s, const DiskSet& d, const std::string& where, const char* key) {
+  for (std::size_t i = 0; i < d.size(); ++i)
+    if (d.x[i] - d.r[i] < -1e-12 || d.x[i] + d.r[i] > s.lx + 1e-12 || d.y[i] - d.r[i] < -1e-12 ||
+        d.y[i] + d.r[i] > s.ly + 1e-12)
+      throw InputError(where, key, "disk " + std::to_string(i) + " at (" + std::to_string(d.x[i]) + ", " +
+                                       std::to_string(d.y[i]) + ") m, radius " + std::to_string(d.r[i]) +
+                                       " m lies outside the domain [0, " + std::to_string(s.lx) + "] x [0, " +
+                                       std::to_string(s.ly) + "] m");
+}
+
+DiskSet from_bed(const dem::Bed& b, double hydraulic) {
+  DiskSet d;
+  for (std::size_t i = 0; i < b.disks.size(); ++i) {
+    d.x.push_back(b.disks.x[i]);
+    d.y.push_back(b.disks.y[i]);
+    d.r.push_back(b.disks.r[i]);
+    d.rh.push_back(b.disks.r[i] * hydraulic);
+  }
+  return d;
+}
+
+dem::Bed generate(const scene::SceneSpec& s) {
+  dem::BedSpec b;
+  b.width = s.lx;
+  b.height = s.grains.bed_height;
+  b.mean_diameter = s.grains.mean_diameter;
+  b.polydispersity = s.grains.polydispersity;
+  b.density = s.grains.density;
+  b.seed = s.seed;
+  b.contact.kn = s.grains.contact.kn;
+  b.contact.ks = s.grains.contact.ks;
+  b.contact.mu = s.grains.contact.friction;
+  b.contact.has_rolling = false;
+  return dem::build_bed(b);
+}
+}  // namespace
+
+// Fixed disks: [[obstacle]] entries keep their radius in the fluid (a cylinder is a cylinder);
+// beds (file or generated) are seen with the hydraulic radius factor * R (paper Table 1).
+DiskSet load_fixed_disks(const scene::SceneSpec& s) {
+  DiskSet d;
+  for (auto& o : s.obstacles) {
+    d.x.push_back(o.center.x);
+    d.y.push_back(o.center.y);
+    d.r.push_back(o.radius);
+    d.rh.push_back(o.radius);
+  }
+  const double hf = s.grains.hydraulic_radius_factor;
+  DiskSet bed;
+  std::string where = s.file;
+  if (!s.obstacle_bed.empty()) {
+    where = resolve(s, s.obstacle_bed);
+    bed = from_bed(dem::read_bed(where), hf);
+    check_inside(s, bed, where, "obstacles.bed");
+  } else if (s.grains.mean_diameter > 0 && !s.has(scene::Effect::Grains)) {
+    bed = from_bed(generate(s), hf);
+  }
+  for (std::size_t i = 0; i < bed.size(); ++i) {
+    d.x.push_back(bed.x[i]);
+    d.y.push_back(bed.y[i]);
+    d.r.push_back(bed.r[i]);
+    d.rh.push_back(bed.rh[i]);
+  }
+  return d;
+}
+
+DiskSet load_grains(const scene::SceneSpec& s) {
+  DiskSet d;
+  const double hf = s.grains.hydraulic_radius_factor;
+  if (!s.grains.bed_file.empty()) {
+    std::string where = resolve(s, s.grains.bed_file);
+    d = from_bed(dem::read_bed(where), hf);
+    check_inside(s, d, where, "grains.bed");
+  } else if (s.grains.mean_diameter > 0) {
+    d = from_bed(generate(s), hf);
+  }
+  for (auto& g : s.grains.list) {
+    d.x.push_back(g.center.x);
+    d.y.push_back(g.center.y);
+    d.r.push_back(g.radius);
+    d.rh.push_back(g.radius * hf);
+  }
+  return d;
+}
+
+}  // namespace je::sim

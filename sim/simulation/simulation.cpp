@@ -1,0 +1,572 @@
+// Simulation: builds State + StepPlan from the scene's effects and runs it.
+// [SECTION] Fluid part (templated on precision)  [SECTION] Build  [SECTION] Step
+// [SECTION] Observers (fields, view, series)      [SECTION] Results
+#include "sim/simulation/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "sim/coupling/body_force.hpp"
+#include "sim/coupling/coupled_step.hpp"
+#include "sim/coupling/geometry.hpp"
+#include "sim/dem/dem_solver.hpp"
+#include "sim/dem/time_step.hpp"
+#include "sim/lbm/boundary.hpp"
+#include "sim/lbm/collision.hpp"
+#include "sim/lbm/fields.hpp"
+#include "sim/lbm/guard.hpp"
+#include "sim/simulation/analysis.hpp"
+
+namespace je::sim {
+
+using scene::Effect;
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] Fluid part: lattice, domain boundary, fixed-disk links and moving-grain links.
+// One virtual call per stage per step (never per cell): the precision is decided once.
+// ---------------------------------------------------------------------------------------
+struct FluidBase {
+  virtual ~FluidBase() = default;
+  virtual void boundary_static(double t) = 0;
+  virtual void fixed_links() = 0;
+  virtual void grain_links(dem::Disks& d) = 0;
+  virtual void stream_collide() = 0;
+  virtual void update_solid_map(const dem::Disks& d) = 0;
+  virtual lbm::GuardReport guard() const = 0;
+  virtual void fields(FluidFields& out, const LatticeScale& s) const = 0;
+  virtual double mass() const = 0;
+  virtual double flux_row(int y) const = 0;
+  virtual double flux_column(int x) const = 0;
+  virtual std::size_t bytes_lattice() const = 0;
+  virtual std::size_t bytes_boundary() const = 0;
+  virtual std::size_t bytes_coupling() const = 0;
+  virtual const std::uint8_t* flags() const = 0;
+  virtual int nx() const = 0;
+  virtual int ny() const = 0;
+  std::vector<double> fixed_fx, fixed_fy;  // SI per unit depth, momentum exchange on fixed disks
+  std::vector<std::string> warnings;
+};
+
+template <class T>
+struct FluidPart final : FluidBase {
+  lbm::Lattice<T> lat;
+  lbm::CollisionParams cp;
+  lbm::StreamCollideFn<T> kernel = nullptr;
+  lbm::DomainBoundary<T> boundary;
+  bool periodic_x = false, periodic_y = false;
+  std::vector<scene::InletSpec> inlets;
+  std::vector<double> inlet_lu;
+  LatticeScale scale;
+  // coupling (allocated only with obstacles / coupling)
+  std::unique_ptr<coupling::CoupledStepper<T>> stepper;
+  coupling::LinkSet fixed_set;
+  coupling::BodyMotion fixed_motion, grain_motion;
+  coupling::BodyForces fixed_forces, grain_forces;
+  std::unique_ptr<coupling::MovingGrains<T>> grains;
+  double hydraulic = 0.8;
+
+  FluidPart(const scene::SceneSpec& s, const units::Preflight& p, const DiskSet& fixed,
+            const dem::Disks* moving)
+      : lat(p.nx, p.ny), scale(p.scale) {
+    cp.model = s.fluid.collision == scene::Collision::Bgk   ? lbm::Collision::Bgk
+               : s.fluid.collision == scene::Collision::Trt ? lbm::Collision::Trt
+                                                            : lbm::Collision::Mrt;
+    cp.tau = p.tau;
+    cp.trt_lambda = s.fluid.trt_magic;
+    cp.s_e = s.fluid.s_e;
+    cp.s_eps = s.fluid.s_eps;
+    cp.s_q = s.fluid.s_q;
+    cp.magic_sq = s.fluid.mrt_magic_sq;
+    cp.force_x = scale.to_lattice_acceleration(s.fluid.body_force.x);
+    cp.force_y = scale.to_lattice_acceleration(s.fluid.body_force.y);
+    kernel = lbm::pick_stream_collide<T>(cp);  // decide once
+    hydraulic = s.grains.hydraulic_radius_factor;
+
+    auto kind = [](scene::SideKind k) {
+      return k == scene::SideKind::Wall     ? lbm::SideKind::Wall
+             : k == scene::SideKind::Outlet ? lbm::SideKind::Outlet
+                                            : lbm::SideKind::Periodic;
+    };
+    lbm::SideSpec sides;
+    sides.left = kind(s.sides[0]);
+    sides.right = kind(s.sides[1]);
+    sides.bottom = kind(s.sides[2]);
+    sides.top = kind(s.sides[3]);
+    periodic_x = s.sides[0] == scene::SideKind::Periodic;
+    periodic_y = s.sides[2] == scene::SideKind::Periodic;
+    std::vector<lbm::InletSpec> lin;
+    for (auto& in : s.inlets) {
+      lbm::InletSpec l;
+      l.side = int(in.side);
+      l.start = scale.to_lattice_length(in.center - in.width / 2);
+      l.end = scale.to_lattice_length(in.center + in.width / 2);
+      l.profile = in.profile == scene::Profile::Uniform ? lbm::Profile::Uniform : lbm::Profile::Poiseuille;
+      lin.push_back(l);
+    }
+    inlets = s.inlets;
+    inlet_lu.assign(inlets.size(), 0.0);
+
+    coupling::Grid grid{p.nx, p.ny, periodic_x, periodic_y};
+    const bool any_disks = s.has(Effect::Obstacles) || s.has(Effect::Coupling);
+    if (any_disks) {
+      stepper = std::make_unique<coupling::CoupledStepper<T>>(
+          s.coupling.wall == scene::WallScheme::Simple ? coupling::WallScheme::Simple : coupling::WallScheme::Bouzidi);
+    }
+    if (s.has(Effect::Obstacles) && fixed.size()) {
+      DiskView v;
+      v.n = fixed.size();
+      v.x = fixed.x.data();
+      v.y = fixed.y.data();
+      v.r = fixed.rh.data();  // already the hydraulic radius where it applies
+      fixed_motion.assign(v, scale, 1.0);
+      fixed_set = coupling::build_fixed_disks(grid, lat.flags(), fixed_motion, &warnings);
+      fixed_forces.resize(fixed.size());
+      fixed_fx.assign(fixed.size(), 0);
+      fixed_fy.assign(fixed.size(), 0);
+    }
+    boundary.build(p.nx, p.ny, sides, lin, lat.flags());
+    lbm::init_equilibrium(lat, 1.0, scale.to_lattice_velocity(s.fluid.initial_velocity), 0.0);
+    if (s.has(Effect::Coupling) && moving) {
+      coupling::MovingGrainsOptions opt;
+      opt.max_cells_per_step = s.coupling.max_cell_fraction;
+      for (auto& in : s.inlets) {
+        double a = scale.to_lattice_length(in.center - in.width / 2), b = scale.to_lattice_length(in.center + in.width / 2);
+        double nxl = p.nx, nyl = p.ny;
+        switch (in.side) {
+          case scene::Side::Top: opt.inlets.push_back({a, nyl, b, nyl}); break;
+          case scene::Side::Bottom: opt.inlets.push_back({a, 0, b, 0}); break;
+          case scene::Side::Left: opt.inlets.push_back({0, a, 0, b}); break;
+          case scene::Side::Right: opt.inlets.push_back({nxl, a, nxl, b}); break;
+        }
+      }
+      grains = std::make_unique<coupling::MovingGrains<T>>(grid, opt);
+      grain_motion.assign(moving->view(), scale, hydraulic);
+      grains->initialise(lat, grain_motion);
+      grain_forces.resize(moving->size());
+    }
+  }
+
+  void boundary_static(double t) override {
+    for (std::size_t k = 0; k < inlets.size(); ++k) inlet_lu[k] = scale.to_lattice_velocity(inlets[k].peak_at(t));
+    if (periodic_x || periodic_y) lbm::wrap_periodic(lat, periodic_x, periodic_y);
+    boundary.apply(lat, inlet_lu);
+  }
+  void fixed_links() override {
+    fixed_forces.zero();
+    stepper->links(lat, fixed_set, fixed_motion, fixed_forces);
+    for (std::size_t i = 0; i < fixed_forces.size(); ++i) {
+      fixed_fx[i] = scale.force_si(fixed_forces.fx[i]);
+      fixed_fy[i] = scale.force_si(fixed_forces.fy[i]);
+    }
+  }
+  void grain_links(dem::Disks& d) override {
+    grain_forces.zero();
+    stepper->links(lat, *grains, grain_motion, grain_forces);
+    grain_forces.write_si(d.loads(), scale);
+  }
+  void stream_collide() override {
+    kernel(lat, cp);
+    lat.swap();
+  }
+  void update_solid_map(const dem::Disks& d) override {
+    grain_motion.assign(d.view(), scale, hydraulic);
+    stepper->update_solid_map(lat, *grains, grain_motion);
+  }
+  lbm::GuardReport guard() const override { return lbm::check(lat, 0.3); }
+  void fields(FluidFields& out, const LatticeScale& s) const override {
+    const int nx = lat.nx(), ny = lat.ny();
+    const std::size_t n = std::size_t(nx) * ny;
+    std::vector<float> rho(n);
+    out.nx = nx;
+    out.ny = ny;
+    out.dx = s.dx;
+    out.ux.assign(n, 0);
+    out.uy.assign(n, 0);
+    lbm::macroscopic(lat, cp, rho.data(), out.ux.data(), out.uy.data());
+    out.vorticity.assign(n, 0);
+    lbm::vorticity(nx, ny, lat.flags(), out.ux.data(), out.uy.data(), out.vorticity.data());
+    std::vector<float> sxx(n), sxy(n);
+    lbm::deviatoric_stress(lat, cp, sxx.data(), sxy.data());
+    out.speed.resize(n);
+    out.pressure.resize(n);
+    out.shear.resize(n);
+    const float vel = float(s.dx / s.dt), inv_t = float(1 / s.dt), st = float(s.stress_si(1.0));
+    for (std::size_t i = 0; i < n; ++i) {
+      float ux = out.ux[i] * vel, uy = out.uy[i] * vel;
+      out.ux[i] = ux;
+      out.uy[i] = uy;
+      out.speed[i] = std::sqrt(ux * ux + uy * uy);
+      out.pressure[i] = float(s.pressure_si(rho[i]));
+      out.vorticity[i] *= inv_t;
+      // largest in-plane shear stress of the deviatoric stress (2D: syy = -sxx)
+      out.shear[i] = st * std::sqrt(sxx[i] * sxx[i] + sxy[i] * sxy[i]);
+    }
+  }
+  double mass() const override { return lbm::total_mass(lat); }
+  double flux_row(int y) const override { return lbm::mass_flux_row(lat, cp, y); }
+  double flux_column(int x) const override { return lbm::mass_flux_column(lat, cp, x); }
+  std::size_t bytes_lattice() const override { return lat.bytes_allocated(); }
+  std::size_t bytes_boundary() const override { return boundary.bytes_allocated(); }
+  std::size_t bytes_coupling() const override {
+    std::size_t b = fixed_set.bytes_allocated() + fixed_motion.bytes_allocated() + fixed_forces.bytes_allocated() +
+                    grain_motion.bytes_allocated() + grain_forces.bytes_allocated();
+    if (grains) b += grains->bytes_allocated();
+    return b;
+  }
+  const std::uint8_t* flags() const override { return lat.flags(); }
+  int nx() const override { return lat.nx(); }
+  int ny() const override { return lat.ny(); }
+};
+
+// ---------------------------------------------------------------------------------------
+struct Simulation::Impl {
+  std::unique_ptr<FluidBase> fluid;
+  DiskSet fixed;
+  std::unique_ptr<dem::Disks> disks;
+  std::unique_ptr<dem::DemSolver> dem;
+  std::vector<double> settled_x, settled_y;
+  std::unique_ptr<Analysis> analysis;
+  FluidFields fields;
+  bool fields_valid = false;
+  std::vector<DiskDraw> draw;
+  std::vector<Segment> nozzles;
+  std::vector<double> body_fx, body_fy;  // gravity + buoyancy per grain (coupled scenes)
+  std::vector<std::string> warnings;
+  std::uint64_t guard_every = 200;
+  double dem_dt = 0;
+  bool stopped = false;
+};
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] Build
+// ---------------------------------------------------------------------------------------
+Simulation::Simulation(scene::SceneSpec spec) : spec_(std::move(spec)), impl_(std::make_unique<Impl>()) {
+  auto& I = *impl_;
+  const auto& s = spec_;
+  const bool fluid = s.has(Effect::Fluid), grains = s.has(Effect::Grains);
+
+  DiskSet moving;
+  if (s.has(Effect::Obstacles)) I.fixed = load_fixed_disks(s);
+  if (grains) moving = load_grains(s);
+  units::GrainRange gr = units::grain_range(s);
+  auto widen = [&](const DiskSet& d) {
+    for (double r : d.r) {
+      gr.rmin = gr.rmin > 0 ? std::min(gr.rmin, r) : r;
+      gr.rmax = std::max(gr.rmax, r);
+    }
+  };
+  if (gr.rmin <= 0) { widen(I.fixed); widen(moving); }
+  else if (!moving.r.empty() || !I.fixed.r.empty()) { widen(I.fixed); widen(moving); }
+  pre_ = units::preflight(s, gr);
+
+  if (grains) {
+    I.disks = std::make_unique<dem::Disks>();
+    I.disks->reserve(moving.size());
+    for (std::size_t i = 0; i < moving.size(); ++i) I.disks->add(moving.x[i], moving.y[i], moving.r[i], s.grains.density);
+    for (std::size_t i = 0; i < s.grains.list.size() && i < I.disks->size(); ++i) {
+      I.disks->vx[i] = s.grains.list[i].velocity.x;
+      I.disks->vy[i] = s.grains.list[i].velocity.y;
+      I.disks->omega[i] = s.grains.list[i].angular_velocity;
+    }
+    dem::DemConfig cfg;
+    const auto& ct = s.grains.contact;
+    cfg.grain.kn = ct.kn;
+    cfg.grain.ks = ct.ks;
+    cfg.grain.mu = ct.friction;
+    cfg.grain.has_shear = ct.friction > 0 && ct.ks > 0;
+    cfg.grain.mu_roll = ct.rolling_friction;
+    cfg.grain.k_roll = ct.rolling_viscosity;
+    cfg.grain.has_rolling = s.has(Effect::RollingFriction) && ct.rolling_friction > 0;
+    if (ct.eta_n) {
+      double m_star = dem::smallest_pair_mass(gr.rmin, s.grains.density);
+      cfg.grain.damping_ratio = *ct.eta_n / (2 * std::sqrt(ct.kn * m_star));
+    } else {
+      cfg.grain.damping_ratio = dem::damping_ratio_for_restitution(ct.restitution);
+    }
+    cfg.wall = cfg.grain;
+    // DEM walls: the domain sides that are walls (outlets and periodic sides are open).
+    cfg.walls = dem::Walls::box(s.lx, s.ly, s.sides[0] == scene::SideKind::Wall, s.sides[1] == scene::SideKind::Wall,
+                                s.sides[2] == scene::SideKind::Wall, s.sides[3] == scene::SideKind::Wall);
+    if (s.has(Effect::Gravity) && !s.has(Effect::Coupling)) cfg.gravity = s.gravity;
+    I.dem = std::make_unique<dem::DemSolver>(*I.disks, cfg);
+    I.dem_dt = pre_.dem_dt;
+    if (s.has(Effect::Coupling) && s.has(Effect::Gravity)) {
+      // the fluid carries no gravity: grains get (rho_s - rho_f) pi R^2 g explicitly
+      I.body_fx.assign(I.disks->size(), 0);
+      I.body_fy.assign(I.disks->size(), 0);
+      coupling::add_gravity_buoyancy(I.disks->r, s.grains.density, s.fluid.density, s.gravity, I.body_fx, I.body_fy);
+    }
+    // Settling before the jet starts: DEM only, buoyant weight (the fluid is still, so at rest only
+    // buoyancy acts), for grains.settle_time; positions after it are the "settled" reference.
+    if (s.grains.settle_time > 0) {
+      dem::DemConfig settle = cfg;
+      settle.gravity = s.has(Effect::Gravity)
+                           ? (s.has(Effect::Coupling) ? s.gravity * ((s.grains.density - s.fluid.density) / s.grains.density)
+                                                      : s.gravity)
+                           : Vec2{};
+      dem::DemSolver pre(*I.disks, settle);
+      double dt = pre_.dem_dt > 0 ? pre_.dem_dt : 1e-5;
+      for (double t = 0; t < s.grains.settle_time; t += dt) pre.step(dt);
+      for (std::size_t i = 0; i < I.disks->size(); ++i) I.disks->vx[i] = I.disks->vy[i] = I.disks->omega[i] = 0;
+      I.dem->invalidate_neighbours();
+    }
+    I.settled_x = I.disks->x;
+    I.settled_y = I.disks->y;
+  }
+
+  if (fluid) {
+    if (s.fluid.precision == scene::Precision::Float)
+      I.fluid = std::make_unique<FluidPart<float>>(s, pre_, I.fixed, I.disks.get());
+    else
+      I.fluid = std::make_unique<FluidPart<double>>(s, pre_, I.fixed, I.disks.get());
+    for (auto& w : I.fluid->warnings) I.warnings.push_back(w);
+    dt_ = pre_.scale.dt;
+  } else {
+    dt_ = pre_.dem_dt;
+  }
+  for (auto& w : pre_.warnings) I.warnings.push_back(w);
+  I.analysis = std::make_unique<Analysis>(s, pre_, I.fixed, I.settled_x, I.settled_y,
+                                          I.disks ? I.disks->r : std::vector<double>{});
+
+  // ---- the plan: an explicit table, each stage with the effects it needs ----
+  Impl* ip = impl_.get();
+  auto add = [&](std::string name, std::vector<Effect> needs, std::function<void()> run, int block = 0) {
+    for (auto e : needs)
+      if (!s.has(e)) return;  // not called for: not in the plan, nothing allocated
+    plan_.add(Stage{std::move(name), std::move(needs), std::move(run), block});
+  };
+  add("lbm.boundary", {Effect::Fluid}, [this, ip] { ip->fluid->boundary_static(time_); });
+  add("coupling.fixed_links", {Effect::Obstacles}, [ip] { ip->fluid->fixed_links(); });
+  add("coupling.grain_links", {Effect::Coupling}, [ip] { ip->fluid->grain_links(*ip->disks); });
+  add("lbm.stream_collide", {Effect::Fluid}, [ip] { ip->fluid->stream_collide(); });
+  add("dem.body_force", {Effect::Coupling, Effect::Gravity}, [ip] {
+    auto& d = *ip->disks;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      d.fx_ext[i] += ip->body_fx[i];
+      d.fy_ext[i] += ip->body_fy[i];
+    }
+  });
+  add("dem.neighbours", {Effect::Grains}, [ip] { ip->dem->update_neighbours(); }, 1);
+  add("dem.contacts", {Effect::Grains}, [ip] { ip->dem->compute_contacts(ip->dem_dt); }, 1);
+  add("dem.integrate", {Effect::Grains}, [ip] { ip->dem->integrate(ip->dem_dt); }, 1);
+  add("coupling.solid_map", {Effect::Coupling}, [ip] { ip->fluid->update_solid_map(*ip->disks); });
+  add("probe.onset", {Effect::Grains}, [this, ip] {
+    if (ip->analysis->update_onset(time_ + dt_, ip->disks->x.data(), ip->disks->y.data(), inlet_velocity()) &&
+        spec_.onset.stop_at_onset)
+      ip->stopped = true;
+  });
+  add("probe.guard", {}, [this, ip] {
+    if ((steps_ + 1) % ip->guard_every == 0) check_health();
+  });
+  plan_.set_subcycles(fluid && grains ? std::max(1, pre_.subcycles) : 1);
+}
+
+Simulation::~Simulation() = default;
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] Step
+// ---------------------------------------------------------------------------------------
+void Simulation::step() {
+  plan_.run_step();
+  ++steps_;
+  time_ = double(steps_) * dt_;
+  impl_->fields_valid = false;
+}
+
+bool Simulation::finished() const { return impl_->stopped || time_ >= spec_.duration - 0.5 * dt_; }
+std::uint64_t Simulation::cells() const {
+  return impl_->fluid ? std::uint64_t(impl_->fluid->nx()) * impl_->fluid->ny() : 0;
+}
+
+double Simulation::inlet_velocity() const {
+  double u = 0;
+  for (auto& in : spec_.inlets) u = std::max(u, in.peak_at(time_));
+  return u;
+}
+
+void Simulation::check_health() {
+  auto& I = *impl_;
+  if (I.fluid) {
+    auto g = I.fluid->guard();
+    if (!g.ok) {
+      char b[256];
+      std::snprintf(b, sizeof b, "at t = %.6g s (step %llu), cell (%d, %d) = (%.4g, %.4g) m: ", time_,
+                    (unsigned long long)steps_, g.x, g.y, (g.x + 0.5) * spec_.dx, (g.y + 0.5) * spec_.dx);
+      throw InstabilityError(std::string(b) + g.diagnosis());
+    }
+  }
+  if (I.disks) {
+    for (std::size_t i = 0; i < I.disks->size(); ++i) {
+      double x = I.disks->x[i], y = I.disks->y[i], v = I.disks->vx[i] * I.disks->vx[i] + I.disks->vy[i] * I.disks->vy[i];
+      if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(v)) {
+        char b[256];
+        std::snprintf(b, sizeof b, "grain %zu has a non-finite position or velocity at t = %.6g s (step %llu); "
+                      "likely cause: DEM step too large for the contact stiffness; fix: raise grains.dt_safety "
+                      "or lower grains.kn", i, time_, (unsigned long long)steps_);
+        throw InstabilityError(b);
+      }
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] Observers
+// ---------------------------------------------------------------------------------------
+const FluidFields& Simulation::compute_fields() {
+  auto& I = *impl_;
+  if (I.fluid && !I.fields_valid) {
+    I.fluid->fields(I.fields, pre_.scale);
+    I.fields_valid = true;
+  }
+  return I.fields;
+}
+
+FrameView Simulation::view() {
+  auto& I = *impl_;
+  FrameView v;
+  v.scene_name = spec_.name;
+  v.effects = spec_.effects.joined();
+  v.time_s = time_;
+  v.inlet_velocity = inlet_velocity();
+  v.lx = spec_.lx;
+  v.ly = spec_.ly;
+  v.dx = spec_.dx;
+  v.jet_axis_x = spec_.inlets.empty() ? spec_.lx / 2 : spec_.inlets[0].center;
+  if (I.fluid) {
+    compute_fields();
+    auto fv = [&](const std::vector<float>& d, const char* name, const char* unit) {
+      FieldView f;
+      f.data = d;
+      f.nx = I.fields.nx;
+      f.ny = I.fields.ny;
+      f.name = name;
+      f.unit = unit;
+      return f;
+    };
+    v.speed = fv(I.fields.speed, "speed", "m/s");
+    v.pressure = fv(I.fields.pressure, "pressure", "Pa");
+    v.vorticity = fv(I.fields.vorticity, "vorticity", "1/s");
+    v.ux = fv(I.fields.ux, "ux", "m/s");
+    v.uy = fv(I.fields.uy, "uy", "m/s");
+  }
+  I.draw.clear();
+  auto prominent = I.analysis->prominent_fixed();
+  for (std::size_t i = 0; i < I.fixed.size(); ++i) {
+    DiskDraw d;
+    d.x = float(I.fixed.x[i]);
+    d.y = float(I.fixed.y[i]);
+    d.r = float(I.fixed.r[i]);
+    d.kind = DiskKind::Obstacle;
+    d.prominent = std::find(prominent.begin(), prominent.end(), i) != prominent.end();
+    I.draw.push_back(d);
+  }
+  if (I.disks) {
+    auto movers = I.analysis->mover_ids();
+    auto prom = I.analysis->prominent_grains();
+    for (std::size_t i = 0; i < I.disks->size(); ++i) {
+      DiskDraw d;
+      d.x = float(I.disks->x[i]);
+      d.y = float(I.disks->y[i]);
+      d.r = float(I.disks->r[i]);
+      d.kind = DiskKind::Grain;
+      d.speed = float(std::hypot(I.disks->vx[i], I.disks->vy[i]));
+      d.displacement = float(std::hypot(I.disks->x[i] - I.settled_x[i], I.disks->y[i] - I.settled_y[i]));
+      d.first_mover = std::find(movers.begin(), movers.end(), i) != movers.end();
+      d.prominent = std::find(prom.begin(), prom.end(), i) != prom.end();
+      I.draw.push_back(d);
+    }
+  }
+  v.disks = I.draw;
+  I.nozzles.clear();
+  for (auto& in : spec_.inlets) {
+    float a = float(in.center - in.width / 2), b = float(in.center + in.width / 2);
+    float lx = float(spec_.lx), ly = float(spec_.ly);
+    switch (in.side) {
+      case scene::Side::Top: I.nozzles.push_back({a, ly, b, ly}); break;
+      case scene::Side::Bottom: I.nozzles.push_back({a, 0, b, 0}); break;
+      case scene::Side::Left: I.nozzles.push_back({0, a, 0, b}); break;
+      case scene::Side::Right: I.nozzles.push_back({lx, a, lx, b}); break;
+    }
+  }
+  v.nozzles = I.nozzles;
+  return v;
+}
+
+void Simulation::sample_series() {
+  auto& I = *impl_;
+  SeriesSample smp;
+  smp.t = time_;
+  smp.inlet_velocity = inlet_velocity();
+  if (I.fluid) {
+    smp.mass = I.fluid->mass();
+    if (spec_.has(Effect::Obstacles)) {
+      smp.fixed_fx = &I.fluid->fixed_fx;
+      smp.fixed_fy = &I.fluid->fixed_fy;
+    }
+    // inflow through the inlet rows/columns and outflow through the outlets (lattice mass per step)
+    const int nx = I.fluid->nx(), ny = I.fluid->ny();
+    double out = 0;
+    if (spec_.sides[2] == scene::SideKind::Outlet) out += -I.fluid->flux_row(0);
+    if (spec_.sides[3] == scene::SideKind::Outlet) out += I.fluid->flux_row(ny - 1);
+    if (spec_.sides[0] == scene::SideKind::Outlet) out += -I.fluid->flux_column(0);
+    if (spec_.sides[1] == scene::SideKind::Outlet) out += I.fluid->flux_column(nx - 1);
+    const double to_si = pre_.scale.rho0 * pre_.scale.dx * pre_.scale.dx / pre_.scale.dt;  // kg/(m s)
+    smp.outflow = out * to_si;
+    double in = 0;
+    for (auto& inl : spec_.inlets) {
+      double u = inl.peak_at(time_);
+      in += (inl.profile == scene::Profile::Poiseuille ? 2.0 / 3.0 : 1.0) * u * inl.width * spec_.fluid.density;
+    }
+    smp.inflow = in;
+  }
+  if (I.disks) {
+    smp.kinetic_energy = I.dem->stats().kinetic_energy;
+    smp.max_overlap = I.dem->stats().max_overlap_ratio;
+    smp.disks = I.disks.get();
+  }
+  I.analysis->sample(smp);
+}
+
+std::map<std::string, io::CsvTable> Simulation::series() const { return impl_->analysis->series(); }
+
+io::Json Simulation::results() {
+  auto& I = *impl_;
+  const FluidFields* f = I.fluid ? &compute_fields() : nullptr;
+  return I.analysis->results(f, I.fluid ? &I.fluid->fixed_fx : nullptr, I.fluid ? &I.fluid->fixed_fy : nullptr,
+                             I.disks.get(), time_);
+}
+
+std::map<std::string, io::CsvTable> Simulation::result_tables() { return impl_->analysis->tables(); }
+const std::vector<std::pair<std::string, double>>& Simulation::scalars() const { return impl_->analysis->scalars(); }
+
+std::map<std::string, std::size_t> Simulation::bytes_by_module() const {
+  auto& I = *impl_;
+  std::map<std::string, std::size_t> b;
+  b["lattice"] = I.fluid ? I.fluid->bytes_lattice() : 0;
+  b["boundary"] = I.fluid ? I.fluid->bytes_boundary() : 0;
+  b["coupling"] = I.fluid ? I.fluid->bytes_coupling() : 0;
+  b["dem"] = (I.disks ? I.disks->bytes_allocated() : 0) + (I.dem ? I.dem->bytes_allocated() : 0);
+  b["fields"] = I.fields.ux.capacity() * sizeof(float) * 6;
+  return b;
+}
+
+std::vector<std::string> Simulation::warnings() const { return impl_->warnings; }
+std::size_t Simulation::grain_count() const { return impl_->disks ? impl_->disks->size() : 0; }
+std::size_t Simulation::fixed_disk_count() const { return impl_->fixed.size(); }
+double Simulation::fixed_force_x() const {
+  double f = 0;
+  if (impl_->fluid)
+    for (double v : impl_->fluid->fixed_fx) f += v;
+  return f;
+}
+double Simulation::fixed_force_y() const {
+  double f = 0;
+  if (impl_->fluid)
+    for (double v : impl_->fluid->fixed_fy) f += v;
+  return f;
+}
+double Simulation::total_fluid_mass() const { return impl_->fluid ? impl_->fluid->mass() : 0; }
+
+}  // namespace je::sim

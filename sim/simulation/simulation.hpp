@@ -1,0 +1,93 @@
+#pragma once
+// [SECTION] Simulation: State + StepPlan + probes, built once from a validated SceneSpec.
+// Owns only what the scene's effects call for (bytes_by_module() proves it); app/ drives it
+// (advance, sample, frames) and owns files, cadence and run names.
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/io/files.hpp"
+#include "sim/io/json.hpp"
+#include "sim/scene/spec.hpp"
+#include "sim/simulation/plan.hpp"
+#include "sim/units/preflight.hpp"
+#include "sim/view.hpp"
+
+namespace je::sim {
+
+struct DiskSet {  // plain disk list in SI (fixed obstacles or initial grains)
+  std::vector<double> x, y, r;  // r: contact radius R
+  std::vector<double> rh;       // radius the lattice sees (R * hydraulic factor for beds and grains)
+  std::size_t size() const { return x.size(); }
+};
+
+// Loads the disks a scene names: [[obstacle]] / obstacles.bed (fixed), [[grain]] / grains.bed /
+// generated bed (moving). Bed files are resolved relative to the scene file's folder first.
+// Throws InputError (file, line, what) for unreadable beds or disks outside the domain.
+DiskSet load_fixed_disks(const scene::SceneSpec& s);
+DiskSet load_grains(const scene::SceneSpec& s);
+
+struct FluidFields {  // SI, cell-centred, row-major j*nx+i, NaN in solid cells
+  int nx = 0, ny = 0;
+  double dx = 0;
+  std::vector<float> ux, uy, speed, pressure, vorticity, shear;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(scene::SceneSpec spec);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  const scene::SceneSpec& spec() const { return spec_; }
+  const units::Preflight& units() const { return pre_; }
+  const StepPlan& plan() const { return plan_; }
+  StepPlan& plan() { return plan_; }
+
+  // One step of the plan: an LBM step (with its DEM sub-cycles) or a DEM step (grains only).
+  void step();
+  double time() const { return time_; }
+  std::uint64_t steps() const { return steps_; }
+  double dt() const { return dt_; }
+  bool finished() const;          // duration reached or stopped at onset
+  std::uint64_t cells() const;    // fluid lattice cells (0 without fluid)
+
+  // Throws InstabilityError with a diagnosis (called by the guard stage and by app at the end).
+  void check_health();
+
+  // Observers (called by app at output cadence).
+  const FluidFields& compute_fields();  // derived fields on request only
+  FrameView view();                     // built from the last compute_fields() + disks
+  void sample_series();                 // append one row to the time series
+  std::map<std::string, io::CsvTable> series() const;
+  io::Json results();                   // end-of-run analysis (free jet, bed, onset)
+  std::map<std::string, io::CsvTable> result_tables();  // analysis tables (profiles, grains)
+  // flat scalar results of the last results() call ("onset.time_s", ...) for results.tsv
+  const std::vector<std::pair<std::string, double>>& scalars() const;
+
+  double inlet_velocity() const;        // current peak inlet velocity (m/s), 0 if none
+  std::map<std::string, std::size_t> bytes_by_module() const;
+  std::vector<std::string> warnings() const;
+
+  // For tests: counts of moving grains / fixed disks; grain state pointer-free accessors.
+  std::size_t grain_count() const;
+  std::size_t fixed_disk_count() const;
+  double total_fluid_mass() const;
+  double fixed_force_x() const;  // total momentum-exchange force on fixed disks (N/m)
+  double fixed_force_y() const;
+
+  struct Impl;
+
+ private:
+  scene::SceneSpec spec_;
+  units::Preflight pre_;
+  StepPlan plan_;
+  std::unique_ptr<Impl> impl_;
+  double time_ = 0, dt_ = 0;
+  std::uint64_t steps_ = 0;
+};
+
+}  // namespace je::sim

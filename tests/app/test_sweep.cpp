@@ -1,0 +1,449 @@
+// Study driver (jeterosion sweep): parsing, case expansion, results files, restart, MPI.
+// Most tests drive sweep_main against a stand-in case binary (a shell script honouring the run
+// contract: results.tsv, summary.json, exit codes) so that they test the driver alone, fast and
+// deterministically; one test runs the real `jeterosion run` on a tiny dry-grain scene.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "app/study_plots.hpp"
+#include "app/sweep.hpp"
+#include "sim/core/core.hpp"
+
+namespace fs = std::filesystem;
+using namespace je::app;
+
+namespace {
+
+const std::string kStudies = std::string(JE_SOURCE_DIR) + "/assets/studies";
+
+fs::path fresh_dir(const std::string& name) {
+  fs::path d = fs::temp_directory_path() / ("je_sweep_" + std::to_string(getpid()) + "_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void write(const fs::path& p, const std::string& text) {
+  std::ofstream o(p, std::ios::binary);
+  o << text;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Stand-in for `jeterosion run`: metric = restitution + 0.01 * seed, x/H = 0.1 * seed,
+// exit 3 (instability) for restitution 0.9; appends its case folder to OUT/runs.log so a test
+// can count how often each case ran. JE_FAKE_SLEEP sets its duration.
+fs::path fake_runner(const fs::path& dir) {
+  fs::path p = dir / "fake_run.sh";
+  write(p, R"SH(#!/bin/sh
+out=""; sets=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --out) out="$2"; shift;;
+    --set) sets="$sets $2"; shift;;
+  esac
+  shift
+done
+echo "$out" >> "$(dirname "$(dirname "$out")")/runs.log"
+r=$(echo "$sets" | tr ' ' '\n' | sed -n 's/^grains.restitution=//p')
+s=$(echo "$sets" | tr ' ' '\n' | sed -n 's/^scene.seed=//p')
+sleep "${JE_FAKE_SLEEP:-0.05}"
+mkdir -p "$out"
+echo '{}' > "$out/summary.json"
+if [ "$r" = "0.9" ]; then printf 'status\tunstable\nsteps\t7\n' > "$out/results.tsv"; exit 3; fi
+awk -v r="$r" -v s="$s" -v t="$OMP_NUM_THREADS" 'BEGIN {
+  printf "status\tok\nonset.moved\t1\nonset.inlet_velocity_m_per_s\t%.6g\nonset.x_over_H\t%.6g\nwall_time_s\t0.05\nsteps\t100\nthreads\t%s\n", r + 0.01 * s, 0.1 * s, t }' > "$out/results.tsv"
+)SH");
+  fs::permissions(p, fs::perms::owner_all);
+  return p;
+}
+
+std::string tiny_study(const std::string& restitutions, const std::string& seeds) {
+  return "[study]\nname = \"t\"\nbase = \"" + kStudies + "/tiny_scene.toml\"\n"
+         "metric = \"onset.inlet_velocity_m_per_s\"\n\n[grid]\n\"grains.restitution\" = [" + restitutions +
+         "]\n\"scene.seed\" = [" + seeds + "]\n\n[set]\n\"grains.friction\" = 0.4\n";
+}
+
+std::map<std::string, std::vector<std::string>> rows_by_id(const CsvTable& t) {
+  std::map<std::string, std::vector<std::string>> m;
+  for (auto& r : t.rows) m[r[0]] = r;
+  return m;
+}
+
+std::string cell(const CsvTable& t, const std::vector<std::string>& r, const std::string& col) {
+  int c = t.column(col);
+  return c >= 0 ? r[std::size_t(c)] : "<missing column>";
+}
+
+bool binary_supports(const std::string& sub) {
+  std::string cmd = std::string(JE_BINARY) + " " + sub + " --help > /dev/null 2>&1";
+  return std::system(cmd.c_str()) == 0;
+}
+
+}  // namespace
+
+TEST_CASE("study file expands to the Cartesian product in file order with stable ids", "[unit]") {
+  const std::string text =
+      "[study]\nname = \"s\"\nbase = \"../scenes/x.toml\"\nmetric = \"onset.inlet_velocity_m_per_s\"\n"
+      "[grid]\n\"grains.mean_diameter\" = [1e-3, 2e-3]\n\"fluid.viscosity\" = [4e-5, 5e-5]\n"
+      "\"scene.seed\" = [1, 2, 3]\nfluid.collision = [\"bgk\", \"mrt\"]\n"
+      "[set]\n\"domain.dx\" = 2.0\n\"inlet.velocity\" = 0.6\n";
+  Study s = parse_study_text(text, "s.toml", "/base/studies", false);
+  REQUIRE(s.grid.size() == 4);
+  CHECK(s.grid[0].key == "grains.mean_diameter");  // file order, not alphabetical
+  CHECK(s.grid[3].key == "fluid.collision");        // unquoted dotted key = nested table, flattened
+  CHECK(s.grid[2].line == 8);
+  CHECK(s.base_scene == "/base/scenes/x.toml");
+  // default group_by: every grid key except the seed
+  CHECK(s.group_by == std::vector<std::string>{"grains.mean_diameter", "fluid.viscosity", "fluid.collision"});
+  CHECK(s.fixed_set == std::vector<std::string>{"domain.dx=2.0", "inlet.velocity=0.6"});  // 2.0 stays a float
+
+  auto cases = expand_cases(s);
+  REQUIRE(cases.size() == 2u * 2u * 3u * 2u);
+  CHECK(cases[0].id == "c000_grains.mean_diameter=0.001_fluid.viscosity=4e-05_scene.seed=1_fluid.collision=bgk");
+  CHECK(cases[1].id == "c001_grains.mean_diameter=0.001_fluid.viscosity=4e-05_scene.seed=1_fluid.collision=mrt");
+  CHECK(cases[23].id == "c023_grains.mean_diameter=0.002_fluid.viscosity=5e-05_scene.seed=3_fluid.collision=mrt");
+  auto ov = case_overrides(s, cases[5]);
+  CHECK(ov == std::vector<std::string>{"domain.dx=2.0", "inlet.velocity=0.6", "grains.mean_diameter=0.001",
+                                       "fluid.viscosity=4e-05", "scene.seed=3", "fluid.collision='mrt'"});
+  // ids are unique and a second expansion is identical (restart relies on it)
+  auto again = expand_cases(s);
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    CHECK(again[i].id == cases[i].id);
+    ids.insert(cases[i].id);
+  }
+  CHECK(ids.size() == cases.size());
+  auto cols = result_columns(s);
+  CHECK(cols.front() == "case_id");
+  CHECK(std::count(cols.begin(), cols.end(), "onset.inlet_velocity_m_per_s") == 1);  // metric not doubled
+}
+
+TEST_CASE("bad study input names file, line and key", "[unit]") {
+  struct Bad { std::string text, where, key, words; };
+  const std::string head = "[study]\nname = \"s\"\nbase = \"x.toml\"\nmetric = \"m.x\"\n";
+  std::vector<Bad> bad = {
+      {head + "[grid]\n\"scene.seed\" = []\n", "b.toml:6", "scene.seed", "non-empty list"},
+      {head + "[grid]\n\"scene.seed\" = [1, 1]\n", "b.toml:6", "scene.seed", "appears twice"},
+      {head + "[grid]\nseed = [1, 2]\n", "b.toml:6", "seed", "section.key"},
+      {head + "[grid]\n\"scene.seed\" = 3\n", "b.toml:6", "scene.seed", "list"},
+      {head + "[grdi]\n\"scene.seed\" = [1]\n", "b.toml:5", "grdi", "did you mean 'grid'"},
+      {head + "group_by = [\"fluid.viscosty\"]\n[grid]\n\"fluid.viscosity\" = [1e-5]\n", "b.toml:5", "study.group_by",
+       "did you mean 'fluid.viscosity'"},
+      {"[study]\nname = \"s\"\nmetric = \"m.x\"\n[grid]\n\"scene.seed\" = [1]\n", "b.toml:1", "study.base", "missing"},
+      {head + "[grid]\n\"scene.seed\" = [1]\n[set]\n\"scene.seed\" = 2\n", "b.toml:8", "scene.seed", "both"},
+      {head + "[grid]\n", "b.toml:5", "grid", "empty"},
+      {"[study\nname = 1\n", "b.toml:1", "", "syntax"},
+  };
+  for (auto& b : bad) {
+    INFO(b.text);
+    try {
+      parse_study_text(b.text, "b.toml", ".", false);
+      FAIL("no error");
+    } catch (const je::InputError& e) {
+      CHECK(e.where == b.where);
+      CHECK(e.key == b.key);
+      CHECK_THAT(e.what(), Catch::Contains(b.words));
+    }
+  }
+}
+
+TEST_CASE("grid values are checked against the base scene before anything runs", "[unit]") {
+  // A typo in a grid key and an out-of-range value: both found at parse time, with the study line.
+  std::string typo = tiny_study("0.3", "1");
+  typo.replace(typo.find("\"grains.restitution\""), 20, "\"grains.restitutin\"");
+  try {
+    parse_study_text(typo, "typo.toml", ".", true);
+    FAIL("no error");
+  } catch (const je::InputError& e) {
+    CHECK(e.where == "typo.toml:7");
+    CHECK_THAT(e.what(), Catch::Contains("did you mean") && Catch::Contains("restitution"));
+  }
+  try {
+    parse_study_text(tiny_study("0.3, 1.5", "1"), "range.toml", ".", true);  // e_n must be <= 1
+    FAIL("no error");
+  } catch (const je::InputError& e) {
+    CHECK(e.where == "range.toml:7");
+    CHECK_THAT(e.what(), Catch::Contains("out of range") && Catch::Contains("c001"));
+  }
+  // The shipped CI study parses and validates against its scene.
+  Study s = load_study(kStudies + "/tiny_ci.toml");
+  CHECK(expand_cases(s).size() == 4);
+}
+
+TEST_CASE("every shipped study parses; against its base scene when that scene exists", "[unit]") {
+  int n = 0;
+  for (auto& e : fs::directory_iterator(kStudies)) {
+    if (e.path().extension() != ".toml" || e.path().filename() == "tiny_scene.toml") continue;
+    INFO(e.path().string());
+    Study s = parse_study_text(slurp(e.path()), e.path().string(), kStudies, false);
+    CHECK(!expand_cases(s).empty());
+    if (fs::exists(s.base_scene)) CHECK_NOTHROW(load_study(e.path().string()));
+    else WARN("base scene " + s.base_scene + " missing: " + e.path().filename().string() + " checked without it");
+    ++n;
+  }
+  CHECK(n >= 5);
+  // The paper studies: 4 sizes x 2 viscosities x 3 seeds (target paper Sec. 4.1/4.2).
+  Study p = parse_study_text(slurp(kStudies + "/paper_critical_velocity.toml"), "p", kStudies, false);
+  CHECK(expand_cases(p).size() == 24);
+  CHECK(p.group_by == std::vector<std::string>{"grains.mean_diameter", "fluid.viscosity"});
+}
+
+TEST_CASE("sample statistics and tolerant readers", "[unit]") {
+  // mean and sample sd (n - 1) of {1, 2, 3, 4}: 2.5 and sqrt(5/3) = 1.2909944; NaN skipped
+  MeanSd m = mean_sd({1, 2, std::nan(""), 3, 4});
+  CHECK(m.n == 4);
+  CHECK(m.mean == Approx(2.5).epsilon(1e-15));
+  CHECK(m.sd == Approx(1.2909944487).epsilon(1e-9));
+  CHECK(std::isnan(mean_sd({0.5}).sd));
+  CHECK(std::isnan(mean_sd({}).mean));
+
+  fs::path d = fresh_dir("readers");
+  write(d / "results.tsv", "key\tvalue\nonset.moved\t1\n  onset.time_s \t 0.8 \nbroken line\nonset.x_m\t\n#c\n");
+  auto r = read_results_tsv((d / "results.tsv").string());
+  CHECK(r.at("onset.moved") == "1");
+  CHECK(r.at("onset.time_s") == "0.8");
+  CHECK(r.at("onset.x_m") == "nan");  // unknown value
+  CHECK(read_results_tsv((d / "none.tsv").string()).empty());
+
+  CsvTable t{{"a", "b"}, {{"x,y", "say \"hi\""}, {"1", ""}}};
+  write_csv_atomic((d / "t.csv").string(), t);
+  CsvTable u = read_csv((d / "t.csv").string());
+  CHECK(u.header == t.header);
+  CHECK(u.rows == t.rows);
+  CHECK_FALSE(fs::exists(d / "t.csv.tmp"));
+  CHECK(case_is_final("ok", 0));
+  CHECK(case_is_final("failed", 3));
+  CHECK(case_is_final("failed", 2));
+  CHECK_FALSE(case_is_final("failed", 1));
+  CHECK_FALSE(case_is_final("failed", 137));
+  fs::remove_all(d);
+}
+
+TEST_CASE("local parallel study: one row per case, failures recorded, statistics per group", "[integration]") {
+  fs::path d = fresh_dir("jobs");
+  write(d / "study.toml", tiny_study("0.3, 0.6, 0.9", "1, 2"));
+  SweepOptions o;
+  o.study_file = (d / "study.toml").string();
+  o.out_dir = (d / "out").string();
+  o.jobs = 2;
+  o.threads_per_case = 3;
+  o.exe = fake_runner(d).string();
+  o.quiet = true;
+  CHECK(sweep_main(o) == 1);  // the two restitution-0.9 cases end with exit 3
+
+  CsvTable t = read_csv((d / "out/results.csv").string());
+  REQUIRE(t.rows.size() == 6);
+  for (std::size_t i = 0; i < t.rows.size(); ++i) CHECK(t.rows[i][0].rfind("c00" + std::to_string(i), 0) == 0);
+  auto rows = rows_by_id(t);
+  auto& r0 = rows.at("c000_grains.restitution=0.3_scene.seed=1");
+  CHECK(cell(t, r0, "status") == "ok");
+  CHECK(cell(t, r0, "onset.inlet_velocity_m_per_s") == "0.31");
+  CHECK(cell(t, r0, "onset.time_s") == "nan");  // fixed column absent from this results.tsv
+  auto& r5 = rows.at("c005_grains.restitution=0.9_scene.seed=2");
+  CHECK(cell(t, r5, "status") == "failed");
+  CHECK(cell(t, r5, "exit_code") == "3");
+  CHECK(cell(t, r5, "steps") == "7");
+  CHECK(slurp(d / "out/cases/c000_grains.restitution=0.3_scene.seed=1/results.tsv").find("threads\t3") !=
+        std::string::npos);  // OMP_NUM_THREADS = threads per case
+
+  // summary.csv: group e = 0.3: metric {0.31, 0.32}: mean 0.315, sd 0.0070711; x/H {0.1, 0.2}
+  CsvTable s = read_csv((d / "out/summary.csv").string());
+  REQUIRE(s.rows.size() == 3);
+  CHECK(s.header[0] == "grains.restitution (-)");
+  CHECK(s.column("onset.inlet_velocity_m_per_s mean (m/s)") >= 0);
+  auto& g0 = s.rows[0];
+  CHECK(g0[0] == "0.3");
+  CHECK(std::stod(cell(s, g0, "onset.inlet_velocity_m_per_s mean (m/s)")) == Approx(0.315).epsilon(1e-9));
+  CHECK(std::stod(cell(s, g0, "onset.inlet_velocity_m_per_s sd (m/s)")) == Approx(0.00707106781).epsilon(1e-6));
+  CHECK(std::stod(cell(s, g0, "onset.x_over_H mean (-)")) == Approx(0.15).epsilon(1e-9));
+  CHECK(cell(s, s.rows[2], "ok") == "0");
+
+  // A second start finds everything final (ok, or failed with exit 3) and runs nothing.
+  const std::string log_before = slurp(d / "out/runs.log");
+  CHECK(std::count(log_before.begin(), log_before.end(), '\n') == 6);
+  CHECK(sweep_main(o) == 1);
+  CHECK(slurp(d / "out/runs.log") == log_before);
+  fs::remove_all(d);
+}
+
+TEST_CASE("a study killed with SIGKILL resumes without redoing finished cases", "[integration]") {
+  fs::path d = fresh_dir("kill");
+  write(d / "study.toml", tiny_study("0.3, 0.6", "1, 2, 3"));
+  const fs::path out = d / "out";
+  SweepOptions o;
+  o.study_file = (d / "study.toml").string();
+  o.out_dir = out.string();
+  o.jobs = 1;
+  o.exe = fake_runner(d).string();
+  o.quiet = true;
+  setenv("JE_FAKE_SLEEP", "0.4", 1);
+
+  // The sweep in a child process, killed once its first case is in results.csv.
+  pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) _exit(sweep_main(o));
+  std::size_t rows_at_kill = 0;
+  for (int k = 0; k < 400; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    rows_at_kill = read_csv((out / "results.csv").string()).rows.size();
+    if (rows_at_kill >= 1) break;
+  }
+  kill(pid, SIGKILL);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  REQUIRE(rows_at_kill >= 1);
+  CsvTable before = read_csv((out / "results.csv").string());
+  REQUIRE(before.rows.size() >= 1);
+  REQUIRE(before.rows.size() < 6);
+  std::map<std::string, fs::file_time_type> mtime;
+  for (auto& r : before.rows) mtime[r[0]] = fs::last_write_time(out / "cases" / r[0] / "summary.json");
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // an orphaned case would write now
+
+  setenv("JE_FAKE_SLEEP", "0.02", 1);
+  CHECK(sweep_main(o) == 0);
+  unsetenv("JE_FAKE_SLEEP");
+  CsvTable after = read_csv((out / "results.csv").string());
+  REQUIRE(after.rows.size() == 6);
+  auto rows = rows_by_id(after);
+  CHECK(rows.size() == 6);  // each case exactly once
+  for (auto& [id, r] : rows) CHECK(cell(after, r, "status") == "ok");
+  for (auto& [id, t] : mtime) {
+    INFO(id);
+    CHECK(fs::last_write_time(out / "cases" / id / "summary.json") == t);  // not redone
+  }
+  // runs.log: every finished case ran once; only the case running at the kill ran twice
+  std::map<std::string, int> runs;
+  std::istringstream log(slurp(out / "runs.log"));
+  for (std::string line; std::getline(log, line);) ++runs[fs::path(line).filename().string()];
+  int twice = 0;
+  for (auto& [id, n] : runs) {
+    INFO(id);
+    CHECK(n <= 2);
+    if (mtime.count(id)) CHECK(n == 1);
+    twice += n == 2;
+  }
+  CHECK(runs.size() == 6);
+  CHECK(twice <= 1);
+  fs::remove_all(d);
+}
+
+TEST_CASE("bad study on the command line: exit code 2 and nothing written", "[integration]") {
+  fs::path d = fresh_dir("bad");
+  write(d / "study.toml", tiny_study("0.3, 7.0", "1"));  // restitution 7 is out of range
+  SweepOptions o;
+  o.study_file = (d / "study.toml").string();
+  o.out_dir = (d / "out").string();
+  o.exe = fake_runner(d).string();
+  o.quiet = true;
+  CHECK(sweep_main(o) == 2);
+  CHECK_FALSE(fs::exists(d / "out"));
+  fs::remove_all(d);
+}
+
+TEST_CASE("tiny real study with --jobs 2 runs every case with jeterosion run", "[integration]") {
+  if (!binary_supports("run")) {
+    WARN("skipped: " JE_BINARY " has no working 'run' subcommand yet");
+    return;
+  }
+  fs::path d = fresh_dir("real");
+  SweepOptions o;
+  o.study_file = kStudies + "/tiny_ci.toml";
+  o.out_dir = (d / "out").string();
+  o.jobs = 2;
+  o.exe = JE_BINARY;
+  o.quiet = true;
+  const int rc = sweep_main(o);
+  CsvTable t = read_csv((d / "out/results.csv").string());
+  INFO(slurp(d / "out/logs" / (t.rows.empty() ? std::string("x") : t.rows[0][0] + ".log")));
+  CHECK(rc == 0);
+  REQUIRE(t.rows.size() == 4);
+  for (auto& r : t.rows) {
+    CHECK(cell(t, r, "status") == "ok");
+    CHECK(std::stod(cell(t, r, "steps")) > 0);
+  }
+  CHECK(fs::exists(d / "out/summary.csv"));
+  fs::remove_all(d);
+}
+
+// Hidden worker: `mpirun -n 2 test_app "[.mpi_worker]"` runs sweep_main on every rank with the
+// study, folder and case binary named in the environment (mpirun passes it to local ranks).
+TEST_CASE("mpi worker (started by the MPI test)", "[.mpi_worker]") {
+  const char* study = std::getenv("JE_SWEEP_STUDY");
+  const char* out = std::getenv("JE_SWEEP_OUT");
+  const char* exe = std::getenv("JE_SWEEP_EXE");
+  REQUIRE(study);
+  REQUIRE(out);
+  REQUIRE(exe);
+  SweepOptions o;
+  o.study_file = study;
+  o.out_dir = out;
+  o.exe = exe;
+  o.quiet = true;
+  CHECK(sweep_main(o) == 0);
+}
+
+TEST_CASE("the same study under mpirun -n 2 gives the same results.csv as locally", "[integration]") {
+  if (std::system("command -v mpirun > /dev/null 2>&1") != 0) {
+    WARN("skipped: mpirun not found");
+    return;
+  }
+#ifndef JE_HAVE_MPI
+  WARN("skipped: built without MPI (JE_HAVE_MPI undefined)");
+  return;
+#endif
+  fs::path d = fresh_dir("mpi");
+  write(d / "study.toml", tiny_study("0.3, 0.6", "1, 2, 3"));
+  const std::string exe = fake_runner(d).string();
+  SweepOptions o;
+  o.study_file = (d / "study.toml").string();
+  o.out_dir = (d / "local").string();
+  o.exe = exe;
+  o.quiet = true;
+  REQUIRE(sweep_main(o) == 0);
+
+  const std::string self = fs::read_symlink("/proc/self/exe").string();
+  const std::string cmd = "JE_SWEEP_STUDY=" + o.study_file + " JE_SWEEP_OUT=" + (d / "mpi").string() +
+                          " JE_SWEEP_EXE=" + exe + " mpirun --oversubscribe --allow-run-as-root -n 2 " + self +
+                          " '[.mpi_worker]' > " + (d / "mpi.txt").string() + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  INFO(slurp(d / "mpi.txt"));
+  REQUIRE(rc == 0);
+  auto strip = [](const CsvTable& t) {  // wall-time columns differ from run to run; order aside
+    std::vector<std::vector<std::string>> rows;
+    for (auto r : t.rows) {
+      for (std::size_t c = t.header.size(); c-- > 0;)
+        if (t.header[c].find("wall_time") != std::string::npos) r.erase(r.begin() + long(c));
+      rows.push_back(r);
+    }
+    std::sort(rows.begin(), rows.end());
+    return rows;
+  };
+  CsvTable local = read_csv((d / "local/results.csv").string());
+  CsvTable mpi = read_csv((d / "mpi/results.csv").string());
+  CHECK(local.header == mpi.header);
+  REQUIRE(local.rows.size() == 6);
+  CHECK(strip(local) == strip(mpi));
+  CHECK(fs::exists(d / "mpi/summary.csv"));
+  fs::remove_all(d);
+}

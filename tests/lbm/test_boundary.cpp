@@ -1,0 +1,328 @@
+// Domain boundaries: walls, moving walls, inlets, outlets; wall shear stress.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "lbm_test_util.hpp"
+#include "sim/core/core.hpp"
+#include "sim/lbm/guard.hpp"
+
+using namespace je::lbm;
+using je::lbm::test::Run;
+
+namespace {
+
+// Force-driven Poiseuille between half-way walls at y = 0 and y = N:
+// u(y) = F/(2 rho nu) y (N - y), u_max = F N^2 / (8 nu). Returns the L2 relative error at the
+// cell centres after `diffusive_times` N^2/nu steps, starting from the analytic profile.
+double poiseuille_force_error(const CollisionParams& base, int n, double u_max,
+                              double diffusive_times = 3.0) {
+  CollisionParams p = base;
+  const double nu = (p.tau - 0.5) / 3;
+  p.force_x = 8 * nu * u_max / (double(n) * n);
+  const auto exact = [&](double y) { return p.force_x / (2 * nu) * y * (n - y); };
+  Run<double> r(2, n, p, je::lbm::test::periodic_x_walls_y());
+  init_equilibrium(r.lat, [&](int, int y, double& rho, double& ux, double& uy) {
+    rho = 1;
+    ux = exact(y + 0.5);
+    uy = 0;
+  });
+  r.step(int(diffusive_times * n * n / nu));
+  double num = 0, den = 0;
+  for (int y = 0; y < n; ++y) {
+    double ux, uy;
+    je::lbm::test::velocity_d(r.lat, p, 0, y, ux, uy);
+    num += (ux - exact(y + 0.5)) * (ux - exact(y + 0.5));
+    den += exact(y + 0.5) * exact(y + 0.5);
+  }
+  return std::sqrt(num / den);
+}
+
+}  // namespace
+
+TEST_CASE("Force-driven Poiseuille: BGK second order, TRT 3/16 and magic MRT exact",
+          "[validation]") {
+  // References: He, Zou, Luo & Dembo 1997 (J. Stat. Phys. 87:115): half-way bounce-back BGK
+  // Poiseuille error is O(h^2) with a tau-dependent wall slip; Ginzburg, Verhaeghe &
+  // d'Humieres 2008: TRT Lambda = 3/16 (and MRT magic s_q) puts the wall exactly mid-link,
+  // parabola exact to round-off. Diffusive scaling u_max = 0.05 * 8/N, tau = 0.8.
+  // Tolerances: slope of log(L2) vs log(N) in [1.8, 2.2]; exact cases L2 < 1e-10.
+  CollisionParams bgk;
+  bgk.tau = 0.8;
+  std::vector<double> ns, errs;
+  for (int n : {8, 16, 32, 64}) {
+    ns.push_back(n);
+    errs.push_back(poiseuille_force_error(bgk, n, 0.05 * 8 / n));
+  }
+  const double slope = -je::lbm::test::loglog_slope(ns, errs);
+  INFO("BGK L2 errors " << errs[0] << " " << errs[1] << " " << errs[2] << " " << errs[3]
+                        << ", order " << slope);
+  CHECK(slope > 1.8);
+  CHECK(slope < 2.2);
+  CHECK(errs[3] < 1e-3);
+
+  CollisionParams trt = bgk;
+  trt.model = Collision::Trt;
+  trt.trt_lambda = 3.0 / 16;
+  // Magic s_q is exact only with s_e = s_eps = s_nu (then MRT is TRT 3/16); with the LL
+  // rates the energy moments see the quadratic |j|^2 equilibrium and the parabola is off by
+  // O(Ma^2) (measured 1e-6 to 7e-6): bound 2e-5.
+  CollisionParams mrt = bgk;
+  mrt.model = Collision::Mrt;
+  mrt.magic_sq = true;
+  for (double tau : {0.6, 1.5}) {
+    trt.tau = mrt.tau = tau;
+    CollisionParams mrt_trt = mrt;
+    mrt_trt.s_e = mrt_trt.s_eps = 1.0 / tau;
+    const double et = poiseuille_force_error(trt, 16, 0.05, 8.0);
+    const double emt = poiseuille_force_error(mrt_trt, 16, 0.05, 8.0);
+    const double em = poiseuille_force_error(mrt, 16, 0.05, 8.0);
+    INFO("tau " << tau << ": TRT 3/16 L2 " << et << ", magic MRT (s_e = s_eps = s_nu) L2 "
+                << emt << ", magic MRT (LL s_e, s_eps) L2 " << em);
+    CHECK(et < 1e-10);
+    CHECK(emt < 1e-10);
+    CHECK(em < 2e-5);
+  }
+}
+
+TEST_CASE("Couette flow with a moving wall is exact to round-off", "[validation]") {
+  // Reference: half-way bounce-back with the wall term -6 w_i rho0 c_i.u_w reproduces the
+  // linear Couette profile u = U (y + 1/2)/N exactly (validation.md §4). BGK and TRT, tau 0.8.
+  // Tolerance: 1e-11 relative to U after 10 N^2/nu steps from the exact profile. (MRT with the
+  // LL rates s_e, s_eps != s_nu: 1.3e-6, an O(Ma^2) effect of the |j|^2 energy equilibrium.)
+  for (Collision m : {Collision::Bgk, Collision::Trt}) {
+    CollisionParams p;
+    p.model = m;
+    p.tau = 0.8;
+    const int n = 16;
+    const double U = 0.05, nu = (p.tau - 0.5) / 3;
+    SideSpec s = je::lbm::test::periodic_x_walls_y();
+    s.wall_tangential_velocity[3] = U;  // top lid moves along +x
+    Run<double> r(2, n, p, s);
+    init_equilibrium(r.lat, [&](int, int y, double& rho, double& ux, double& uy) {
+      rho = 1;
+      ux = U * (y + 0.5) / n;
+      uy = 0;
+    });
+    r.step(int(10 * n * n / nu));
+    double err = 0;
+    for (int y = 0; y < n; ++y) {
+      double ux, uy;
+      je::lbm::test::velocity_d(r.lat, p, 1, y, ux, uy);
+      err = std::max({err, std::abs(ux - U * (y + 0.5) / n), std::abs(uy)});
+    }
+    INFO("max error / U = " << err / U);
+    CHECK(err / U < 1e-11);
+  }
+}
+
+TEST_CASE("Inlet-driven Poiseuille: second order, inflow = outflow", "[validation]") {
+  // Channel N high, 3N long: Poiseuille velocity inlet over the whole left side (peak U,
+  // moving-wall bounce-back), convective outlet on the right, walls top/bottom, BGK tau 0.9.
+  // References: analytic parabola u = U 4s(1-s) (fully developed, mid-channel column) and
+  // mass conservation. Diffusive scaling U = 0.01 * 8/N, N = 8, 16, 32 (64 costs > 5 s).
+  // Measured: L2 2.3e-2, 5.6e-3, 1.4e-3 (order 2.0); the outlet's filtered gradient needs
+  // ~1000 steps to settle, hence the +4000 steps.
+  // The profile compared is the mass flux rho u_x = rho0 U 4s(1-s): the outlet does not pin
+  // the density level, the flux is fixed by the inlet. Tolerances: order in [1.7, 2.4];
+  // column fluxes at x = 1 and x = 3N-2 equal to 0.1 %, and equal to the inflow the links
+  // impose, sum_j U_j minus U_j/6 at the two corner cells (their diagonal link is a wall
+  // link, Wall > Inlet), to 0.1 %.
+  CollisionParams p;
+  p.tau = 0.9;
+  const double nu = (p.tau - 0.5) / 3;
+  std::vector<double> ns, errs;
+  for (int n : {8, 16, 32}) {
+    const int L = 3 * n;
+    const double U = 0.01 * 8 / n;
+    SideSpec s;
+    s.left = SideKind::Wall;
+    s.right = SideKind::Outlet;
+    Run<double> r(L, n, p, s, {InletSpec{0, 0.0, double(n), Profile::Poiseuille}});
+    r.u_inlet[0] = U;
+    const auto exact = [&](int y) {
+      const double sn = (y + 0.5) / n;
+      return U * 4 * sn * (1 - sn);
+    };
+    init_equilibrium(r.lat, [&](int, int y, double& rho, double& ux, double& uy) {
+      rho = 1;
+      ux = exact(y);
+      uy = 0;
+    });
+    r.step(int(4.0 * n * n / nu) + 4000);
+    double num = 0, den = 0, inflow = -(exact(0) + exact(n - 1)) / 6;
+    const auto rho = r.rho();
+    for (int y = 0; y < n; ++y) {
+      double ux, uy;
+      je::lbm::test::velocity_d(r.lat, p, L / 2, y, ux, uy);
+      const double jx = ux * rho[std::size_t(y) * L + L / 2];
+      num += (jx - exact(y)) * (jx - exact(y));
+      den += exact(y) * exact(y);
+      inflow += exact(y);
+    }
+    ns.push_back(n);
+    errs.push_back(std::sqrt(num / den));
+    const double f_in = mass_flux_column(r.lat, p, 1), f_out = mass_flux_column(r.lat, p, L - 2);
+    INFO("N " << n << ": L2 " << errs.back() << ", flux in " << f_in << " out " << f_out
+              << " imposed " << inflow);
+    CHECK(std::abs(f_out / f_in - 1) < 1e-3);
+    CHECK(std::abs(f_in / inflow - 1) < 1e-3);
+    CHECK(check(r.lat).finite);
+  }
+  const double slope = -je::lbm::test::loglog_slope(ns, errs);
+  INFO("L2 errors " << errs[0] << " " << errs[1] << " " << errs[2] << ", order " << slope);
+  CHECK(slope > 1.7);
+  CHECK(slope < 2.4);
+}
+
+TEST_CASE("Outlets tolerate backflow: force-driven channel between two outlets",
+          "[validation]") {
+  // Walls top/bottom, outlets left and right, body force +x: fluid ENTERS through the left
+  // outlet (backflow) and leaves through the right one. Reference: force-driven Poiseuille
+  // u_max = F N^2/(8 nu) (He et al. 1997), mass conservation. N = 16, length 32, TRT 3/16.
+  // Pass: finite; column fluxes at x = 0 and x = 31 equal to 0.1 %; mid-channel flux profile
+  // rho u_x within 5 % (L2) of rho0 times the parabola.
+  CollisionParams p;
+  p.model = Collision::Trt;
+  p.trt_lambda = 3.0 / 16;
+  p.tau = 0.8;
+  const int n = 16, L = 32;
+  const double nu = (p.tau - 0.5) / 3, U = 0.02;
+  p.force_x = 8 * nu * U / (n * n);
+  SideSpec s;
+  s.left = s.right = SideKind::Outlet;
+  // Two opposed outlets: only the pressure anchoring fixes the pressure difference between
+  // them (the filtered-gradient outlets accept any uniform gradient), so kappa sets how fast
+  // the adverse gradient of the start-up decays; 0.01 here (default 0.001 takes ~10x longer).
+  s.outlet_pressure_relaxation = 0.01;
+  Run<double> r(L, n, p, s);
+  init_equilibrium(r.lat, 1.0, 0.0, 0.0);
+  r.step(int(4.0 * n * n / nu) + 4000);
+  REQUIRE(check(r.lat).finite);
+  const double f0 = mass_flux_column(r.lat, p, 0), f1 = mass_flux_column(r.lat, p, L - 1);
+  const auto rho = r.rho();
+  double num = 0, den = 0;
+  for (int y = 0; y < n; ++y) {
+    double ux, uy;
+    je::lbm::test::velocity_d(r.lat, p, L / 2, y, ux, uy);
+    const double sn = (y + 0.5) / n, ex = U * 4 * sn * (1 - sn);
+    const double jx = ux * rho[std::size_t(y) * L + L / 2];
+    num += (jx - ex) * (jx - ex);
+    den += ex * ex;
+  }
+  INFO("flux in " << f0 << " out " << f1 << ", L2 " << std::sqrt(num / den));
+  CHECK(f0 > 0);
+  CHECK(std::abs(f1 / f0 - 1) < 1e-3);
+  CHECK(std::sqrt(num / den) < 0.05);  // measured 3.4 %: remaining start-up gradient
+}
+
+TEST_CASE("Outlet lets a pressure pulse leave with small reflection", "[validation]") {
+  // A Gaussian density pulse (amplitude A = 1e-3, sigma = 6) at the centre of a 240 x 4 box,
+  // periodic in y, convective outlets left and right. Linear acoustics: it splits into two
+  // pulses of A/2 moving at c_s that leave after ~ (120 + 4 sigma)/c_s = 250 steps.
+  // Reference: a fixed-pressure outlet reflects the pulse with coefficient -1 (residual A/2).
+  // Bound: residual max |rho - 1| at t = 330 below 8 % of A/2 (reflected wave fronts still
+  // inside the box at that time; measured 3.2 %, plain convective copy 0.4 %, the filtered
+  // gradient costs the rest), and at least 70 % of the excess mass has left (measured 88 %).
+  CollisionParams p;
+  p.model = Collision::Mrt;
+  p.tau = 0.8;
+  SideSpec s;
+  s.left = s.right = SideKind::Outlet;
+  s.bottom = s.top = SideKind::Periodic;
+  const int L = 240;
+  Run<double> r(L, 4, p, s);
+  const double A = 1e-3, sig = 6;
+  init_equilibrium(r.lat, [&](int x, int, double& rho, double& ux, double& uy) {
+    const double d = x + 0.5 - L / 2.0;
+    rho = 1 + A * std::exp(-d * d / (2 * sig * sig));
+    ux = uy = 0;
+  });
+  const double excess0 = total_mass(r.lat) - 4.0 * L;
+  r.step(330);
+  const auto rho = r.rho();
+  double resid = 0;
+  for (float v : rho) resid = std::max(resid, std::abs(double(v) - 1));
+  const double excess = total_mass(r.lat) - 4.0 * L;
+  INFO("residual " << resid / (A / 2) << " of A/2; mass excess left " << excess / excess0);
+  CHECK(resid < 0.08 * A / 2);
+  CHECK(std::abs(excess / excess0) < 0.3);
+}
+
+TEST_CASE("Impinging jet from a nozzle in the top wall runs stably with entrainment",
+          "[validation]") {
+  // Nozzle [50, 70) in the closed top wall of a 120 x 80 box, bottom wall, outlets left and
+  // right (the wall jets leave there and the outlets see backflow from entrainment higher up).
+  // Reference: mass conservation. Poiseuille peak 0.05, ramped over 500 steps, MRT tau 0.56.
+  // Pass: finite, max Mach < 0.2, and after 6000 steps the net outflow through the side
+  // columns x = 1 and x = 118 balances the inflow to 2 %.
+  CollisionParams p;
+  p.model = Collision::Mrt;
+  p.tau = 0.56;
+  SideSpec s;
+  s.left = s.right = SideKind::Outlet;
+  Run<double> r(120, 80, p, s, {InletSpec{3, 50.0, 70.0, Profile::Poiseuille}});
+  init_equilibrium(r.lat, 1.0, 0.0, 0.0);
+  const double U = 0.05;
+  for (int t = 0; t < 6000; ++t) {
+    r.u_inlet[0] = U * std::min(1.0, t / 500.0);
+    r.step();
+  }
+  const GuardReport g = check(r.lat);
+  INFO(g.diagnosis());
+  REQUIRE(g.finite);
+  CHECK(g.max_mach < 0.2);
+  double inflow = 0;
+  for (int x = 50; x < 70; ++x) {
+    const double sn = (x + 0.5 - 50) / 20;
+    inflow += U * 4 * sn * (1 - sn);
+  }
+  const double out = mass_flux_column(r.lat, p, 118) - mass_flux_column(r.lat, p, 1);
+  INFO("inflow " << inflow << " net outflow " << out);
+  CHECK(std::abs(out / inflow - 1) < 0.02);
+}
+
+TEST_CASE("Wall shear stress from non-equilibrium populations matches Poiseuille",
+          "[validation]") {
+  // Force balance: sigma_xy(y) = F (N/2 - y) in force-driven Poiseuille, wall shear F N/2.
+  // The stress from f^neq is exact for this linear stress profile (TRT 3/16 so the flow itself
+  // is exact): tolerance 1e-4 of F N/2 on sxy at every cell centre. sxx should vanish; it is
+  // ~1 % of tau_w near the walls (measured 8e-6 vs 7.8e-4; O(Ma^2) lattice error): bound 2 %.
+  CollisionParams p;
+  p.model = Collision::Trt;
+  p.trt_lambda = 3.0 / 16;
+  p.tau = 0.7;
+  const int n = 16;
+  const double nu = (p.tau - 0.5) / 3;
+  p.force_x = 8 * nu * 0.05 / (n * n);
+  Run<double> r(2, n, p, je::lbm::test::periodic_x_walls_y());
+  init_equilibrium(r.lat, 1.0, 0.0, 0.0);
+  r.step(int(6.0 * n * n / nu));
+  r.bc.apply(r.lat, r.u_inlet);  // ghost slots current for the pulled stress
+  std::vector<float> sxx(2 * n), sxy(2 * n);
+  deviatoric_stress(r.lat, r.p, sxx.data(), sxy.data());
+  const double tw = p.force_x * n / 2;
+  double err = 0, exx = 0;
+  for (int y = 0; y < n; ++y) {
+    err = std::max(err, std::abs(sxy[2 * y] - p.force_x * (n / 2.0 - (y + 0.5))));
+    exx = std::max(exx, std::abs(double(sxx[2 * y])));
+  }
+  INFO("max sxy error / tau_w = " << err / tw << ", max |sxx| / tau_w = " << exx / tw);
+  CHECK(err / tw < 1e-4);
+  CHECK(exx / tw < 2e-2);
+}
+
+TEST_CASE("Boundary link counts, memory and input errors", "[unit]") {
+  DomainBoundary<double> b;
+  SideSpec s;  // closed box
+  b.build(10, 6, s, {InletSpec{3, 2.0, 6.0, Profile::Uniform}});
+  // Closed box: 3 crossing directions per edge cell, 5 per corner cell (each (cell, q) one
+  // link): 3 (2 nx + 2 ny - 8) + 4 * 5 = 6 nx + 6 ny - 4.
+  CHECK(b.wall_links() + b.inlet_links() == 6 * 10 + 6 * 6 - 4);
+  CHECK(b.inlet_links() == 4 * 3);
+  CHECK(b.bytes_allocated() > 0);
+  SideSpec bad;
+  bad.left = SideKind::Periodic;
+  CHECK_THROWS_AS(b.build(10, 6, bad, {}), je::InputError);
+  CHECK_THROWS_AS(b.build(10, 6, s, {InletSpec{3, 2.0, 16.0, Profile::Uniform}}),
+                  je::InputError);
+}

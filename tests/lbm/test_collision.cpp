@@ -1,0 +1,254 @@
+// Collision kernels: model equivalences, viscosity, precision, determinism, conservation.
+#include <omp.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
+
+#include "lbm_test_util.hpp"
+#include "sim/core/core.hpp"
+#include "sim/lbm/guard.hpp"
+
+using namespace je::lbm;
+using je::lbm::test::Run;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Taylor-Green vortex (validation.md §4): u = -U cos kx sin ky, v = U sin kx cos ky,
+// p = -(U^2/4)(cos 2kx + cos 2ky), rho = 1 + 3 p.
+template <class T>
+void init_taylor_green(Lattice<T>& lat, double U) {
+  const double k = 2 * kPi / lat.nx();
+  init_equilibrium(lat, [&](int x, int y, double& rho, double& ux, double& uy) {
+    const double X = x + 0.5, Y = y + 0.5;
+    ux = -U * std::cos(k * X) * std::sin(k * Y);
+    uy = U * std::sin(k * X) * std::cos(k * Y);
+    rho = 1.0 - 3.0 * (U * U / 4) * (std::cos(2 * k * X) + std::cos(2 * k * Y));
+  });
+}
+
+template <class T>
+double kinetic_energy(const Lattice<T>& lat, const CollisionParams& p) {
+  double e = 0;
+  for (int y = 0; y < lat.ny(); ++y)
+    for (int x = 0; x < lat.nx(); ++x) {
+      double ux, uy;
+      je::lbm::test::velocity_d(lat, p, x, y, ux, uy);
+      e += ux * ux + uy * uy;
+    }
+  return e;
+}
+
+// nu from E(t) = E0 exp(-4 nu k^2 t) between t0 and t1.
+template <class T>
+double taylor_green_viscosity(const CollisionParams& p, int n, double U) {
+  Run<T> r(n, n, p, je::lbm::test::all_periodic());
+  init_taylor_green(r.lat, U);
+  const double k = 2 * kPi / n;
+  const int t0 = 100, t1 = 600;
+  r.step(t0);
+  const double e0 = kinetic_energy(r.lat, p);
+  r.step(t1 - t0);
+  const double e1 = kinetic_energy(r.lat, p);
+  return -std::log(e1 / e0) / (4 * k * k * (t1 - t0));
+}
+
+template <class T>
+double max_abs_diff(const Lattice<T>& a, const Lattice<T>& b) {
+  double d = 0;
+  for (int q = 0; q < kQ; ++q)
+    for (int y = 0; y < a.ny(); ++y)
+      for (int x = 0; x < a.nx(); ++x)
+        d = std::max(d, std::abs(double(a.src(q)[a.idx(x, y)]) - double(b.src(q)[b.idx(x, y)])));
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("MRT with every rate 1/tau equals BGK to round-off", "[validation]") {
+  // Lallemand & Luo 2000: with S = (1/tau) I the MRT collision is BGK (M f^eq of the
+  // second-order equilibrium equals the LL moment equilibria, validation.md §1). Guo forcing
+  // likewise ((I - S/2) m_F = (1 - 1/(2 tau)) M F_i). Tolerance: 1e-13 absolute on f ~ 0.1
+  // after 300 steps (round-off only; any wrong matrix entry gives > 1e-5).
+  for (double fx : {0.0, 1e-5}) {
+    CollisionParams bgk;
+    bgk.model = Collision::Bgk;
+    bgk.tau = 0.7;
+    bgk.force_x = fx;
+    bgk.force_y = -0.5 * fx;
+    CollisionParams mrt = bgk;
+    mrt.model = Collision::Mrt;
+    mrt.s_e = mrt.s_eps = mrt.s_q = 1.0 / bgk.tau;
+    Run<double> a(48, 48, bgk, je::lbm::test::all_periodic());
+    Run<double> b(48, 48, mrt, je::lbm::test::all_periodic());
+    init_taylor_green(a.lat, 0.05);
+    init_taylor_green(b.lat, 0.05);
+    a.step(300);
+    b.step(300);
+    CHECK(max_abs_diff(a.lat, b.lat) < 1e-13);
+  }
+  // TRT with Lambda = (tau - 1/2)^2 has w- = w+: BGK again (Ginzburg et al. 2008).
+  CollisionParams bgk;
+  bgk.tau = 0.7;
+  CollisionParams trt = bgk;
+  trt.model = Collision::Trt;
+  trt.trt_lambda = (bgk.tau - 0.5) * (bgk.tau - 0.5);
+  Run<double> a(32, 32, bgk, je::lbm::test::all_periodic());
+  Run<double> b(32, 32, trt, je::lbm::test::all_periodic());
+  init_taylor_green(a.lat, 0.05);
+  init_taylor_green(b.lat, 0.05);
+  a.step(300);
+  b.step(300);
+  CHECK(max_abs_diff(a.lat, b.lat) < 1e-13);
+}
+
+TEST_CASE("Taylor-Green 64^2: measured viscosity within 0.1 % for BGK, TRT, MRT", "[validation]") {
+  // Reference: Taylor-Green decay E ~ exp(-4 nu k^2 t) (validation.md §4), nu = (tau - 1/2)/3.
+  // Tolerance |nu_eff/nu - 1| < 1e-3 at N = 64, U = 0.01 (Ma 0.017).
+  for (Collision m : {Collision::Bgk, Collision::Trt, Collision::Mrt}) {
+    CollisionParams p;
+    p.model = m;
+    p.tau = 0.8;
+    const double nu = (p.tau - 0.5) / 3;
+    const double nu_eff = taylor_green_viscosity<double>(p, 64, 0.01);
+    INFO("model " << int(m) << " nu_eff/nu - 1 = " << nu_eff / nu - 1);
+    CHECK(std::abs(nu_eff / nu - 1) < 1e-3);
+  }
+}
+
+TEST_CASE("Float kernels match double on Taylor-Green", "[validation]") {
+  // Reference: the double run of the same case. Float keeps f to ~6e-8 relative; the velocity
+  // is a difference of O(0.1) populations, so after 500 steps |u_f - u_d| / U ~ 1e-5.
+  // Tolerance 5e-5 of U.
+  for (Collision m : {Collision::Bgk, Collision::Trt, Collision::Mrt}) {
+    CollisionParams p;
+    p.model = m;
+    p.tau = 0.8;
+    const double U = 0.05;
+    Run<double> d(64, 64, p, je::lbm::test::all_periodic());
+    Run<float> f(64, 64, p, je::lbm::test::all_periodic());
+    init_taylor_green(d.lat, U);
+    init_taylor_green(f.lat, U);
+    d.step(500);
+    f.step(500);
+    double err = 0;
+    for (int y = 0; y < 64; ++y)
+      for (int x = 0; x < 64; ++x) {
+        double a, b, c, e;
+        je::lbm::test::velocity_d(d.lat, p, x, y, a, b);
+        je::lbm::test::velocity_d(f.lat, p, x, y, c, e);
+        err = std::max({err, std::abs(a - c), std::abs(b - e)});
+      }
+    INFO("model " << int(m) << " max |u_float - u_double| / U = " << err / U);
+    CHECK(err / U < 5e-5);
+  }
+}
+
+TEST_CASE("1 and 2 OpenMP threads give identical bits", "[validation]") {
+  // Determinism contract (architecture.md): rows are owned by one thread, no reductions in
+  // the kernel, so the populations must match bit for bit. Forced MRT + solids + walls, on
+  // 200 x 180 cells (above the kernel's 32k-cell threshold for going parallel).
+  auto run = [](int threads) {
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    CollisionParams p;
+    p.model = Collision::Mrt;
+    p.tau = 0.6;
+    p.force_x = 1e-5;
+    Run<double> r(200, 180, p, je::lbm::test::periodic_x_walls_y());
+    mark_solid(r.lat, [](double x, double y) { return std::hypot(x - 20, y - 20) < 6; });
+    r.rebuild_solids();
+    init_taylor_green(r.lat, 0.02);
+    r.step(60);
+    std::vector<double> out;
+    for (int q = 0; q < kQ; ++q)
+      out.insert(out.end(), r.lat.src(q), r.lat.src(q) + r.lat.cells_with_halo());
+    const double mass = total_mass(r.lat);
+    out.push_back(mass);
+    omp_set_num_threads(saved);
+    return out;
+  };
+  const auto a = run(1), b = run(2);
+  REQUIRE(a.size() == b.size());
+  CHECK(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+}
+
+TEST_CASE("Mass is conserved to 1e-12 over 1e4 steps (periodic and closed box)", "[validation]") {
+  // Reference: exact mass conservation of collision (sum f* = sum f) and of streaming with
+  // periodic wrap / half-way bounce-back (every population that leaves comes back).
+  // Tolerance 1e-12 relative (double round-off accumulation over 1e4 steps of 32^2 cells).
+  {
+    CollisionParams p;
+    p.model = Collision::Trt;
+    p.tau = 0.7;
+    Run<double> r(32, 32, p, je::lbm::test::all_periodic());
+    init_taylor_green(r.lat, 0.05);
+    const double m0 = total_mass(r.lat);
+    r.step(10000);
+    CHECK(std::abs(total_mass(r.lat) / m0 - 1) < 1e-12);
+  }
+  {
+    CollisionParams p;
+    p.model = Collision::Mrt;
+    p.tau = 0.6;
+    Run<double> r(32, 32, p, SideSpec{});  // all walls
+    mark_solid(r.lat, [](double x, double y) { return x > 10 && x < 16 && y > 12 && y < 20; });
+    r.rebuild_solids();
+    init_taylor_green(r.lat, 0.05);
+    const double m0 = total_mass(r.lat);
+    r.step(10000);
+    CHECK(std::abs(total_mass(r.lat) / m0 - 1) < 1e-12);
+    CHECK(check(r.lat).finite);
+  }
+}
+
+TEST_CASE("Near tau = 1/2, MRT stays finite where BGK blows up", "[validation]") {
+  // Double shear layer (Minion & Brown 1997 setup) at tau = 0.501 on 64^2, U = 0.1
+  // (Re = U N / nu = 19200 on an under-resolved grid). BGK's unresolved modes grow (the
+  // known BGK instability near tau = 1/2; measured: non-finite after ~500 steps); LL2000 MRT
+  // damps the ghost moments with s_e, s_eps, s_q away from 2 and survives (measured max Ma
+  // 0.24 after 4000 steps). At tau = 0.505 both survive this case. Pass: BGK non-finite within
+  // 2000 steps, MRT finite with max Mach < 0.5 after 2000 steps.
+  auto shear = [](Collision m) {
+    CollisionParams p;
+    p.model = m;
+    p.tau = 0.501;
+    const int n = 64;
+    Run<double> r(n, n, p, je::lbm::test::all_periodic());
+    init_equilibrium(r.lat, [&](int x, int y, double& rho, double& ux, double& uy) {
+      const double X = (x + 0.5) / n, Y = (y + 0.5) / n;
+      ux = 0.1 * (Y <= 0.5 ? std::tanh(80 * (Y - 0.25)) : std::tanh(80 * (0.75 - Y)));
+      uy = 0.1 * 0.05 * std::sin(2 * kPi * (X + 0.25));
+      rho = 1;
+    });
+    GuardReport g;
+    for (int i = 0; i < 20; ++i) {
+      r.step(100);
+      g = check(r.lat);
+      if (!g.finite) break;
+    }
+    return g;
+  };
+  const GuardReport bgk = shear(Collision::Bgk);
+  const GuardReport mrt = shear(Collision::Mrt);
+  INFO("BGK: " << bgk.diagnosis());
+  INFO("MRT: " << mrt.diagnosis());
+  CHECK_FALSE(bgk.finite);
+  CHECK(mrt.finite);
+  CHECK(mrt.max_mach < 0.5);
+}
+
+TEST_CASE("pick_stream_collide refuses tau <= 1/2 and rates outside (0,2)", "[unit]") {
+  CollisionParams p;
+  p.tau = 0.5;
+  CHECK_THROWS_AS(pick_stream_collide<double>(p), je::InputError);
+  p.tau = 0.6;
+  p.model = Collision::Mrt;
+  p.s_q = 2.1;
+  CHECK_THROWS_AS(pick_stream_collide<float>(p), je::InputError);
+  p.magic_sq = true;  // replaces s_q: 8(2 - 1/0.6)/(8 - 1/0.6) = 0.421
+  CHECK_NOTHROW(pick_stream_collide<float>(p));
+  CHECK(mrt_s_q(p) == Approx(8 * (2 - 1 / 0.6) / (8 - 1 / 0.6)));
+}
