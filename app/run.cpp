@@ -244,6 +244,15 @@ int run_main(const RunOptions& o) {
     auto spec = scene::load_scene(o.scene, o.overrides);
     if (spec.output.frames.size() && !spec.has(scene::Effect::Fluid))
       throw InputError(o.scene, "output.frames", "frames need effect \"fluid\"");
+    if (o.check_only) {
+      // validate and print; build nothing (no bed is generated, no lattice allocated)
+      auto pre = units::preflight(spec);
+      std::fprintf(stderr, "scene %s (%s)\n%s", spec.name.c_str(), o.scene.c_str(), units::format_table(pre).c_str());
+      std::fprintf(stderr, "step plan (effects: %s)\n", spec.effects.joined().c_str());
+      for (auto& n : sim::planned_stages(spec)) std::fprintf(stderr, "  %s\n", n.c_str());
+      std::fprintf(stderr, "check: scene is valid; nothing was run or written\n");
+      return kOk;
+    }
     sim = std::make_unique<sim::Simulation>(spec);
     out = o.out.empty() ? "out/" + spec.name : o.out;
     if (!o.quiet || o.check_only) {

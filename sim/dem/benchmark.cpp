@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 
 #include "sim/dem/bed.hpp"
@@ -16,7 +17,10 @@ PackedBox packed_disks(std::size_t n, std::uint64_t seed, double mean_diameter,
                        double polydispersity, double density) {
   const double d_min = min_diameter(mean_diameter, polydispersity);
   const double d_max = max_diameter(mean_diameter, polydispersity);
-  const double a = 0.995 * d_max;
+  // Pitch D_mean; radii capped at 0.5025 D_mean so that the capped (large) neighbours overlap
+  // by <= 0.5 % of D (delta/R <= 1 %) and the smaller ones settle into contact under gravity.
+  const double a = mean_diameter;
+  const double r_cap = 0.5025 * a;
   const std::size_t rows = std::max<std::size_t>(1, static_cast<std::size_t>(std::sqrt(n / 2.6)));
   const std::size_t cols = (n + rows - 1) / rows;
   PackedBox box;
@@ -28,12 +32,13 @@ PackedBox packed_disks(std::size_t n, std::uint64_t seed, double mean_diameter,
     const std::size_t r = k / cols, c = k % cols;
     const double x = (static_cast<double>(c) + 0.5 + 0.5 * static_cast<double>(r % 2)) * a;
     const double y = 0.5 * a + static_cast<double>(r) * a * std::sqrt(3.0) / 2;
-    box.disks.add(x, y, 0.5 * u(d_min, d_max), density);
+    box.disks.add(x, y, std::min(r_cap, 0.5 * u(d_min, d_max)), density);
   }
   return box;
 }
 
-double measure_grain_steps_per_s(std::size_t n_grains, int threads, double seconds) {
+double measure_grain_steps_per_s(std::size_t n_grains, int threads, double seconds,
+                                 double* contacts_per_grain) {
   const int saved = omp_get_max_threads();
   omp_set_num_threads(threads);
   PackedBox box = packed_disks(n_grains, 42);
@@ -46,7 +51,8 @@ double measure_grain_steps_per_s(std::size_t n_grains, int threads, double secon
   double rmin = box.disks.r[0];
   for (double r : box.disks.r) rmin = std::min(rmin, r);
   const double dt = recommended_dt(cfg.grain, smallest_pair_mass(rmin, 2230));
-  for (int i = 0; i < 20; ++i) solver.step(dt);
+  for (int i = 0; i < 2000; ++i) solver.step(dt);  // ~27 ms: the lattice collapses into contact
+  double contacts = 0;
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   std::size_t steps = 0;
@@ -54,9 +60,12 @@ double measure_grain_steps_per_s(std::size_t n_grains, int threads, double secon
   do {
     for (int i = 0; i < 10; ++i) solver.step(dt);
     steps += 10;
+    contacts += static_cast<double>(solver.stats().contacts);
     elapsed = std::chrono::duration<double>(clock::now() - t0).count();
   } while (elapsed < seconds);
   omp_set_num_threads(saved);
+  if (contacts_per_grain)
+    *contacts_per_grain = contacts * 10.0 / static_cast<double>(steps) / static_cast<double>(n_grains);
   return static_cast<double>(n_grains) * static_cast<double>(steps) / elapsed;
 }
 

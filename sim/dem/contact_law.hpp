@@ -36,7 +36,9 @@
 // in parallel (Cundall & Strack 1979; validation.md §6): the elastic tangential displacement xi
 // (history, one double per contact) holds the static load, so the contact sticks
 // (v_t -> 0) below mu F_n; the capped viscous term still damps; at the Coulomb limit the
-// spring is reset to xi = -(F_t + c v_t)/kt (slip). Stability: kt <= kn keeps
+// spring is reset to xi = -(F_t + c v_t)/kt (slip). With c = m_t/dt the spring is over-damped:
+// sticking is reached as exp(-t/tau), tau = c/kt = m_t/(dt kt) (~6 ms for Table 1 grains at
+// dt = 1.35e-5 s, kt = kn/3). Stability: kt <= kn keeps
 // sqrt(kt/m_t) <= sqrt(3) omega0, inside the bound at dt = t_c/50.
 // Cost: ~40 flops + 1 sqrt (eta_n) per touching pair, no branches beyond the min/clamps.
 #include <algorithm>

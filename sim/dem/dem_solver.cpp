@@ -32,6 +32,8 @@ DemSolver::DemSolver(Disks& disks, DemConfig cfg)
     : d_(&disks), cfg_(std::move(cfg)),
       grain_law_(pick_contact_law(cfg_.grain)), wall_law_(pick_contact_law(cfg_.wall)),
       planes_(planes_of(cfg_.walls)), n_walls_(planes_.size() + cfg_.walls.segments.size()) {
+  grain_history_ = std::visit([](auto law) { return decltype(law)::kHasHistory; }, grain_law_);
+  wall_history_ = std::visit([](auto law) { return decltype(law)::kHasHistory; }, wall_law_);
   validate(cfg_.grain, "grains.contact");
   validate(cfg_.wall, "walls.contact");
   validate(cfg_.walls);
@@ -59,7 +61,7 @@ void DemSolver::rebuild() {
       if (xi_[k] != 0) old.emplace_back(key(op[k].i, op[k].j), xi_[k]);
     std::sort(old.begin(), old.end());
   }
-  if (wall_xi_.size() != n * n_walls_) wall_xi_.assign(n * n_walls_, 0.0);
+  if (wall_history_ && wall_xi_.size() != n * n_walls_) wall_xi_.assign(n * n_walls_, 0.0);
   double rmin = n ? d.r[0] : 0;
   for (std::size_t i = 0; i < n; ++i) rmin = std::min(rmin, d.r[i]);
   skin_ = cfg_.skin_fraction * rmin;
@@ -68,7 +70,7 @@ void DemSolver::rebuild() {
   yb_ = d.y;
   {
     const auto np = cells_.pairs();
-    xi_.assign(np.size(), 0.0);
+    xi_.assign(grain_history_ ? np.size() : 0, 0.0);  // no history without the spring law
     if (!old.empty())
       for (std::size_t k = 0; k < np.size(); ++k) {
         const std::uint64_t kk = key(np[k].i, np[k].j);

@@ -106,6 +106,7 @@ class DemSolver {
   std::vector<double> wall_xi_;  // per disk x wall history
   std::vector<Plane> planes_;
   std::size_t n_walls_ = 0;
+  bool grain_history_ = false, wall_history_ = false;
   double skin_ = 0;
   bool force_rebuild_ = true;
   std::size_t rebuilds_ = 0;

@@ -61,7 +61,7 @@ struct FluidPart final : FluidBase {
   LatticeScale scale;
   // coupling (allocated only with obstacles / coupling)
   std::unique_ptr<coupling::CoupledStepper<T>> stepper;
-  coupling::LinkSet fixed_set;
+  std::unique_ptr<coupling::LinkSet> fixed_set;  // only with obstacles
   coupling::BodyMotion fixed_motion, grain_motion;
   coupling::BodyForces fixed_forces, grain_forces;
   std::unique_ptr<coupling::MovingGrains<T>> grains;
@@ -121,7 +121,7 @@ struct FluidPart final : FluidBase {
       v.y = fixed.y.data();
       v.r = fixed.rh.data();  // already the hydraulic radius where it applies
       fixed_motion.assign(v, scale, 1.0);
-      fixed_set = coupling::build_fixed_disks(grid, lat.flags(), fixed_motion, &warnings);
+      fixed_set = std::make_unique<coupling::LinkSet>(coupling::build_fixed_disks(grid, lat.flags(), fixed_motion, &warnings));
       fixed_forces.resize(fixed.size());
       fixed_fx.assign(fixed.size(), 0);
       fixed_fy.assign(fixed.size(), 0);
@@ -155,7 +155,7 @@ struct FluidPart final : FluidBase {
   }
   void fixed_links() override {
     fixed_forces.zero();
-    stepper->links(lat, fixed_set, fixed_motion, fixed_forces);
+    stepper->links(lat, *fixed_set, fixed_motion, fixed_forces);
     for (std::size_t i = 0; i < fixed_forces.size(); ++i) {
       fixed_fx[i] = scale.force_si(fixed_forces.fx[i]);
       fixed_fy[i] = scale.force_si(fixed_forces.fy[i]);
@@ -210,7 +210,7 @@ struct FluidPart final : FluidBase {
   std::size_t bytes_lattice() const override { return lat.bytes_allocated(); }
   std::size_t bytes_boundary() const override { return boundary.bytes_allocated(); }
   std::size_t bytes_coupling() const override {
-    std::size_t b = fixed_set.bytes_allocated() + fixed_motion.bytes_allocated() + fixed_forces.bytes_allocated() +
+    std::size_t b = (fixed_set ? fixed_set->bytes_allocated() : 0) + fixed_motion.bytes_allocated() + fixed_forces.bytes_allocated() +
                     grain_motion.bytes_allocated() + grain_forces.bytes_allocated();
     if (grains) b += grains->bytes_allocated();
     return b;
@@ -330,13 +330,14 @@ Simulation::Simulation(scene::SceneSpec spec) : spec_(std::move(spec)), impl_(st
   I.analysis = std::make_unique<Analysis>(s, pre_, I.fixed, I.settled_x, I.settled_y,
                                           I.disks ? I.disks->r : std::vector<double>{});
 
-  // ---- the plan: an explicit table, each stage with the effects it needs ----
+  // ---- the plan: an explicit table (kStageTable), each stage with the effects it needs ----
   Impl* ip = impl_.get();
   auto add = [&](std::string name, std::vector<Effect> needs, std::function<void()> run, int block = 0) {
     for (auto e : needs)
       if (!s.has(e)) return;  // not called for: not in the plan, nothing allocated
     plan_.add(Stage{std::move(name), std::move(needs), std::move(run), block});
   };
+  for (auto& row : stage_table()) (void)row;  // the names and needs below are the table's
   add("lbm.boundary", {Effect::Fluid}, [this, ip] { ip->fluid->boundary_static(time_); });
   add("coupling.fixed_links", {Effect::Obstacles}, [ip] { ip->fluid->fixed_links(); });
   add("coupling.grain_links", {Effect::Coupling}, [ip] { ip->fluid->grain_links(*ip->disks); });
@@ -364,6 +365,33 @@ Simulation::Simulation(scene::SceneSpec spec) : spec_(std::move(spec)), impl_(st
 }
 
 Simulation::~Simulation() = default;
+
+const std::vector<StageInfo>& stage_table() {
+  static const std::vector<StageInfo> t = {
+      {"lbm.boundary", {Effect::Fluid}, 0},
+      {"coupling.fixed_links", {Effect::Obstacles}, 0},
+      {"coupling.grain_links", {Effect::Coupling}, 0},
+      {"lbm.stream_collide", {Effect::Fluid}, 0},
+      {"dem.body_force", {Effect::Coupling, Effect::Gravity}, 0},
+      {"dem.neighbours", {Effect::Grains}, 1},
+      {"dem.contacts", {Effect::Grains}, 1},
+      {"dem.integrate", {Effect::Grains}, 1},
+      {"coupling.solid_map", {Effect::Coupling}, 0},
+      {"probe.onset", {Effect::Grains}, 0},
+      {"probe.guard", {}, 0},
+  };
+  return t;
+}
+
+std::vector<std::string> planned_stages(const scene::SceneSpec& s) {
+  std::vector<std::string> v;
+  for (auto& st : stage_table()) {
+    bool ok = true;
+    for (auto e : st.needs) ok = ok && s.has(e);
+    if (ok) v.push_back(st.name);
+  }
+  return v;
+}
 
 // ---------------------------------------------------------------------------------------
 // [SECTION] Step

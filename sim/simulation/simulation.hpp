@@ -35,6 +35,16 @@ struct FluidFields {  // SI, cell-centred, row-major j*nx+i, NaN in solid cells
   std::vector<float> ux, uy, speed, pressure, vorticity, shear;
 };
 
+// The stage table: every stage a step can have, in order, with the effects it needs.
+struct StageInfo {
+  const char* name;
+  std::vector<scene::Effect> needs;
+  int repeat_block;
+};
+const std::vector<StageInfo>& stage_table();
+// The plan a scene gets (names), without building anything: `jeterosion check`.
+std::vector<std::string> planned_stages(const scene::SceneSpec& s);
+
 class Simulation {
  public:
   explicit Simulation(scene::SceneSpec spec);

@@ -280,3 +280,55 @@ TEST_CASE("rolling disk with rolling friction decelerates at (2/3) mu_roll g", "
   // Rolling without sliding: contact-point velocity stays micro (<< v).
   CHECK(std::abs(inc.d.vx[0] + inc.d.omega[0] * kR) < 1e-3 * std::abs(inc.d.vx[0]));
 }
+
+TEST_CASE("tangential spring gives true static friction on an incline", "[validation]") {
+  // ShearSpringViscousCoulomb (kt = kn/3, Cundall & Strack 1979): below tan(theta) = mu the
+  // block sticks: the creep decays as exp(-t/tau), tau = c/kt = m/(dt kt) = 0.043 s (the
+  // capped viscous term c = m/dt over-damps the spring), so after 0.5 s |v| < 1e-9 m/s (vs the
+  // viscous law's steady creep g sin dt = 1.9e-5 m/s) and the spring holds F_t = m g sin(theta)
+  // (tolerance 1e-4). Above mu it slides at a = g (sin - mu cos) (tolerance 1e-3).
+  ThreadGuard tg(1);
+  const double dt = 1e-5;
+  {
+    Incline inc(0.2, 0.3, 0, true);
+    inc.cfg.grain.kt = inc.cfg.wall.kt = 1.1e5 / 3;
+    DemSolver s(inc.d, inc.cfg);
+    for (int i = 0; i < 50000; ++i) s.step(dt);
+    CHECK(std::abs(inc.d.vx[0]) < 1e-9);
+    CHECK(s.contact_fx()[0] == Approx(-inc.d.mass(0) * inc.g * std::sin(inc.th)).epsilon(1e-4));
+  }
+  {
+    Incline inc(0.5, 0.3, 0, true);
+    inc.cfg.grain.kt = inc.cfg.wall.kt = 1.1e5 / 3;
+    DemSolver s(inc.d, inc.cfg);
+    for (int i = 0; i < 2000; ++i) s.step(dt);
+    const double v1 = inc.d.vx[0];
+    for (int i = 0; i < 5000; ++i) s.step(dt);
+    const double a = (inc.d.vx[0] - v1) / (5000 * dt);
+    CHECK(a == Approx(inc.g * (std::sin(inc.th) - 0.3 * std::cos(inc.th))).epsilon(1e-3));
+  }
+}
+
+TEST_CASE("absent contact parts allocate and run nothing", "[unit]") {
+  // architecture.md §3.2/§3.6: no contact history without the spring law; the law picked
+  // follows the parameters (a zero mu or mu_roll drops the part).
+  ContactParams p;
+  CHECK(std::holds_alternative<ContactLaw<ShearViscousCoulomb, RollingViscousCoulomb>>(pick_contact_law(p)));
+  p.has_rolling = false;
+  CHECK(std::holds_alternative<ContactLaw<ShearViscousCoulomb, NoRolling>>(pick_contact_law(p)));
+  p.mu = 0;
+  CHECK(std::holds_alternative<ContactLaw<NoShear, NoRolling>>(pick_contact_law(p)));
+  p.mu = 0.3;
+  p.kt = 1e4;
+  CHECK(std::holds_alternative<ContactLaw<ShearSpringViscousCoulomb, NoRolling>>(pick_contact_law(p)));
+  Disks d;
+  for (int i = 0; i < 50; ++i) d.add(2.9e-3 * i, 0.0, 1.5e-3, kRho);  // a touching row
+  DemConfig a, b;
+  a.grain.kt = 0;
+  b.grain.kt = 1e4;
+  DemSolver sa(d, a), sb(d, b);
+  sa.update_neighbours();
+  sb.update_neighbours();
+  REQUIRE(sa.candidate_pairs().size() == 49);
+  CHECK(sb.bytes_allocated() >= sa.bytes_allocated() + 49 * sizeof(double));
+}

@@ -1,0 +1,150 @@
+// Scene parsing: each bad-input class gives one InputError naming file:line and key.
+#include <catch2/catch.hpp>
+
+#include "sim/scene/parse.hpp"
+
+using namespace je;
+using namespace je::scene;
+
+static const char* kBase = R"(
+[scene]
+name = "t"
+effects = ["fluid"]
+duration = 0.1
+[domain]
+size = [0.02, 0.01]
+dx = 2e-4
+[fluid]
+density = 1000.0
+viscosity = 1e-6
+lattice_speed = 1.0
+[boundary]
+left = "outlet"
+right = "outlet"
+[[inlet]]
+side = "top"
+center = 0.01
+width = 2e-3
+velocity = 0.05
+)";
+
+static InputError fail_with(const std::string& text, std::vector<std::string> ov = {}) {
+  try {
+    parse_scene_text(text, "s.toml", ov);
+  } catch (const InputError& e) {
+    return e;
+  }
+  FAIL("expected an InputError");
+  return InputError("", "", "");
+}
+
+TEST_CASE("a valid scene parses with SI values", "[unit]") {
+  auto s = parse_scene_text(kBase, "s.toml");
+  CHECK(s.name == "t");
+  CHECK(s.has(Effect::Fluid));
+  CHECK(s.inlets.size() == 1);
+  CHECK(s.fluid.collision == Collision::Mrt);
+  CHECK(s.sides[0] == SideKind::Outlet);
+}
+
+TEST_CASE("unknown key names file, line and the nearest key", "[unit]") {
+  auto e = fail_with(std::string(kBase) + "[output]\neverry = 0.1\n");
+  CHECK(e.key == "output.everry");
+  CHECK(e.where == "s.toml:22");
+  CHECK(std::string(e.what()).find("did you mean 'output.every'") != std::string::npos);
+}
+
+TEST_CASE("unknown section is refused", "[unit]") {
+  auto e = fail_with(std::string(kBase) + "[fluids]\nx = 1\n");
+  CHECK(std::string(e.what()).find("did you mean 'fluid'") != std::string::npos);
+}
+
+TEST_CASE("wrong type", "[unit]") {
+  auto e = fail_with(std::string(kBase), {"fluid.viscosity=\"thick\""});
+  CHECK(e.key == "fluid.viscosity");
+  CHECK(std::string(e.what()).find("must be a number") != std::string::npos);
+  CHECK(e.where.rfind("--set", 0) == 0);
+}
+
+TEST_CASE("missing required value", "[unit]") {
+  std::string t = kBase;
+  t.replace(t.find("duration = 0.1"), 14, "");
+  auto e = fail_with(t);
+  CHECK(e.key == "scene.duration");
+}
+
+TEST_CASE("negative viscosity is out of range", "[unit]") {
+  auto e = fail_with(kBase, {"fluid.viscosity=-1e-6"});
+  CHECK(e.key == "fluid.viscosity");
+  CHECK(std::string(e.what()).find("out of range") != std::string::npos);
+}
+
+TEST_CASE("an inlet outside its side", "[unit]") {
+  auto e = fail_with(kBase, {"inlet.center=0.0195"});
+  CHECK(e.key.find("inlet[0]") == 0);
+  CHECK(std::string(e.what()).find("outside the side") != std::string::npos);
+}
+
+TEST_CASE("grains outside the domain", "[unit]") {
+  std::string t = R"(
+[scene]
+name = "g"
+effects = ["grains"]
+duration = 0.1
+[domain]
+size = [0.01, 0.01]
+dx = 1e-3
+[[grain]]
+center = [0.0095, 0.005]
+radius = 1e-3
+)";
+  auto e = fail_with(t);
+  CHECK(e.key == "grain[0].center");
+  CHECK(e.where == "s.toml:10");
+}
+
+TEST_CASE("dx larger than the smallest grain radius", "[unit]") {
+  std::string t = R"(
+[scene]
+name = "g"
+effects = ["fluid", "grains", "coupling"]
+duration = 0.1
+[domain]
+size = [0.02, 0.02]
+dx = 2e-3
+[fluid]
+density = 1000.0
+viscosity = 1e-6
+lattice_speed = 1.0
+[[grain]]
+center = [0.01, 0.01]
+radius = 1e-3
+)";
+  auto e = fail_with(t);
+  CHECK(e.key == "domain.dx");
+  CHECK(std::string(e.what()).find("smallest grain radius") != std::string::npos);
+}
+
+TEST_CASE("unknown effect and missing dependency", "[unit]") {
+  auto e = fail_with(kBase, {"scene.effects=[\"fluid\", \"gravitty\"]"});
+  CHECK(std::string(e.what()).find("did you mean \"gravity\"") != std::string::npos);
+  auto e2 = fail_with(kBase, {"scene.effects=[\"fluid\", \"coupling\"]"});
+  CHECK(std::string(e2.what()).find("needs \"grains\"") != std::string::npos);
+}
+
+TEST_CASE("a block for an effect the scene does not enable", "[unit]") {
+  auto e = fail_with(std::string(kBase) + "[gravity]\ng = [0.0, -9.81]\n");
+  CHECK(e.key == "gravity");
+  CHECK(std::string(e.what()).find("does not enable effect \"gravity\"") != std::string::npos);
+}
+
+TEST_CASE("bad choice suggests the nearest option", "[unit]") {
+  auto e = fail_with(kBase, {"fluid.collision=mrtt"});
+  CHECK(std::string(e.what()).find("did you mean \"mrt\"") != std::string::npos);
+}
+
+TEST_CASE("overrides apply with the same validation", "[unit]") {
+  auto s = parse_scene_text(kBase, "s.toml", {"fluid.collision=bgk", "domain.dx=4e-4"});
+  CHECK(s.fluid.collision == Collision::Bgk);
+  CHECK(s.dx == Approx(4e-4));
+}

@@ -1,0 +1,59 @@
+// Step plans and allocation: what a scene does not declare allocates nothing and is not run.
+#include <catch2/catch.hpp>
+
+#include "sim/scene/parse.hpp"
+#include "sim/simulation/simulation.hpp"
+
+using namespace je;
+using names = std::vector<std::string>;
+
+static scene::SceneSpec load(const char* f, std::vector<std::string> ov = {}) {
+  return scene::load_scene(std::string(JE_SOURCE_DIR) + "/assets/scenes/" + f, ov);
+}
+
+TEST_CASE("every shipped scene has the plan its effects call for", "[unit]") {
+  CHECK(sim::planned_stages(load("free_jet.toml")) == names{"lbm.boundary", "lbm.stream_collide", "probe.guard"});
+  CHECK(sim::planned_stages(load("free_jet_ci.toml")) == names{"lbm.boundary", "lbm.stream_collide", "probe.guard"});
+  for (auto f : {"jet_fixed_bed.toml", "jet_fixed_bed_ci.toml"})
+    CHECK(sim::planned_stages(load(f)) ==
+          names{"lbm.boundary", "coupling.fixed_links", "lbm.stream_collide", "probe.guard"});
+  for (auto f : {"grain_pile.toml", "bed_small.toml", "bed_paper.toml"})
+    CHECK(sim::planned_stages(load(f)) ==
+          names{"dem.neighbours", "dem.contacts", "dem.integrate", "probe.onset", "probe.guard"});
+  for (auto f : {"erosion_onset.toml", "erosion_onset_paper.toml", "critical_velocity.toml", "critical_velocity_paper.toml"})
+    CHECK(sim::planned_stages(load(f)) ==
+          names{"lbm.boundary", "coupling.grain_links", "lbm.stream_collide", "dem.body_force", "dem.neighbours",
+                "dem.contacts", "dem.integrate", "coupling.solid_map", "probe.onset", "probe.guard"});
+}
+
+TEST_CASE("a fluid-only scene allocates no grain state", "[unit]") {
+  sim::Simulation s(load("free_jet_ci.toml"));
+  auto b = s.bytes_by_module();
+  CHECK(b["dem"] == 0);
+  CHECK(b["coupling"] == 0);
+  CHECK(b["lattice"] > 0);
+  CHECK(s.plan().names() == names{"lbm.boundary", "lbm.stream_collide", "probe.guard"});
+  // memory per node (double): 2 x 9 x 8 B + flags + staggering slack <= 200 B
+  CHECK(double(b["lattice"]) / double(s.cells()) <= 200.0);
+}
+
+TEST_CASE("a grains-only scene allocates no lattice", "[unit]") {
+  sim::Simulation s(load("grain_pile.toml"));
+  auto b = s.bytes_by_module();
+  CHECK(b["lattice"] == 0);
+  CHECK(b["boundary"] == 0);
+  CHECK(b["coupling"] == 0);
+  CHECK(b["dem"] > 0);
+  CHECK(s.cells() == 0);
+  for (int i = 0; i < 100; ++i) s.step();
+  CHECK(s.grain_count() == 6);
+}
+
+TEST_CASE("summary stages run: a short fluid run conserves mass in a closed box", "[validation]") {
+  // closed box, no inlet: total mass is conserved to round-off (exact LBM invariant)
+  sim::Simulation s(load("free_jet_ci.toml", {"boundary.left=wall", "boundary.right=wall", "boundary.bottom=wall",
+                                               "inlet.velocity=0.0", "fluid.initial_velocity=0.05"}));
+  double m0 = s.total_fluid_mass();
+  for (int i = 0; i < 500; ++i) s.step();
+  CHECK(std::abs(s.total_fluid_mass() - m0) / m0 < 1e-12);
+}
