@@ -151,22 +151,23 @@ void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_
   }
   if (tables.count("surface_profiles")) {
     auto& sp = tables.at("surface_profiles");
-    Plot top;
-    top.title = "Profiles just above the granular surface (paper Fig. 8)";
-    top.xlabel = "x / H (-)";
-    top.ylabel = "speed (m/s), pressure / 100 (Pa), shear x 10 (Pa)";
     auto xs = sp.column("x_over_H");
-    auto pr = sp.column("pressure_Pa");
-    auto sh = sp.column("shear_stress_Pa");
-    for (auto& v : pr) v /= 100;
-    for (auto& v : sh) v *= 10;
-    top.series.push_back(finite(line("velocity (m/s)", xs, sp.column("speed_m_per_s"), 0x000000)));
-    top.series.push_back(finite(line("pressure / 100 (Pa)", xs, pr, 0xd62728, PlotSeries::Dashed)));
-    top.series.push_back(finite(line("shear stress x 10 (Pa)", xs, sh, 0x1f77b4, PlotSeries::LineMarkers,
-                                     PlotSeries::Circle)));
-    top.vlines = {-1, 1};
-    top.xmin = -2;
-    top.xmax = 2;
+    auto panel = [&](const char* title, const char* ylabel, const char* col, std::uint32_t rgb, PlotSeries::Style st) {
+      Plot p;
+      p.title = title;
+      p.xlabel = "x / H (-)";
+      p.ylabel = ylabel;
+      p.series.push_back(finite(line(ylabel, xs, sp.column(col), rgb, st, PlotSeries::Circle)));
+      p.vlines = {-1, 1};
+      p.xmin = -2;
+      p.xmax = 2;
+      p.legend = false;
+      return p;
+    };
+    Plot top = panel("Fluid velocity just above the granular surface (paper Fig. 8)", "speed (m/s)", "speed_m_per_s",
+                     0x000000, PlotSeries::Line);
+    Plot mid = panel("Pressure (relative to the mean)", "pressure (Pa)", "pressure_Pa", 0xd62728, PlotSeries::Dashed);
+    Plot she = panel("Shear stress", "shear stress (Pa)", "shear_stress_Pa", 0x1f77b4, PlotSeries::LineMarkers);
     Plot bottom;
     bottom.title = "Surface elevation; prominent grains in (-H, H) circled";
     bottom.xlabel = "x / H (-)";
@@ -187,8 +188,8 @@ void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_
     }
     bottom.vlines = {-1, 1};
     Figure f;
-    f.panels = {top, bottom};
-    f.h = 900;
+    f.panels = {top, mid, she, bottom};
+    f.h = 1400;
     render::save_figure(f, out + "/plots/surface_profiles.png");
   }
   if (tables.count("grain_hot_spots")) {

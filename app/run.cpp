@@ -292,7 +292,6 @@ int run_main(const RunOptions& o) {
   const double t0 = now_s();
   auto output = [&]() {
     sim->sample_series();
-    frames.write(*sim, out);
     if (spec.output.snapshots || spec.output.vtk) {
       FrameView v = sim->view();
       char name[256];
@@ -306,8 +305,9 @@ int run_main(const RunOptions& o) {
         std::snprintf(name, sizeof name, "%s/snapshots/grains_%05d.vtp", out.c_str(), frames.index);
         io::write_vtp(name, v);
       }
-      if (spec.output.frames.empty()) ++frames.index;
     }
+    if (spec.output.frames.empty()) ++frames.index;
+    else frames.write(*sim, out);  // same index as the snapshot: render RUNDIR reproduces it
   };
   try {
     output();

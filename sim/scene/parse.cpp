@@ -458,7 +458,7 @@ SceneSpec build_spec(const toml::table& root, const Ctx& c) {
   auto gr = section(c, root, "grains");
   auto& g = s.grains;
   if (gr.present() || s.has(Effect::Obstacles)) {
-    gr.allow({"mean_diameter", "polydispersity", "bed_height", "density", "bed", "kn", "ks", "eta_n",
+    gr.allow({"mean_diameter", "polydispersity", "bed_height", "density", "bed", "kn", "ks", "kt", "eta_n",
               "restitution", "friction", "rolling_friction", "rolling_viscosity", "hydraulic_radius_factor",
               "dt_safety", "settle_time"});
     g.mean_diameter = gr.number("mean_diameter", 0.0, 0.0, HUGE_VAL, "m");
@@ -469,6 +469,7 @@ SceneSpec build_spec(const toml::table& root, const Ctx& c) {
     auto& ct = g.contact;
     ct.kn = gr.positive("kn", 1.1e5, "N/m per m depth");
     ct.ks = gr.number("ks", 1.1e5, 0.0, HUGE_VAL, "N s/m per m depth");
+    ct.kt = gr.number("kt", 0.0, 0.0, HUGE_VAL, "N/m per m depth");
     if (gr.has("eta_n")) ct.eta_n = gr.number("eta_n", 0.0, 0.0, HUGE_VAL, "N s/m per m depth");
     ct.restitution = gr.number("restitution", 0.5, 0.0, 1.0, "", true);
     if (gr.has("eta_n") && gr.has("restitution"))

@@ -60,6 +60,7 @@ struct FluidSpec {
 struct ContactSpec {
   double kn = 1.1e5;              // N/m per m depth
   double ks = 1.1e5;              // N s/m per m depth (viscous shear regularisation)
+  double kt = 0;                  // N/m per m depth, tangential spring (0 = the paper's pure viscous law)
   std::optional<double> eta_n;    // N s/m per m depth
   double restitution = 0.5;       // used when eta_n is not given
   double friction = 0.3;          // Coulomb mu

@@ -242,7 +242,21 @@ void Analysis::impinging(const FluidFields& f, const std::vector<double>* ffx, c
   out["H_m"] = H;
   out["eq6_rms_dev_over_Uj"] = cl.rms_dev_eq6;
   if (surface_x_.empty()) return;
-  auto sp = probe::sample_surface_profiles(speed, pressure, shear, surface_x_, surface_top_, 1.5 * f.dx, axis, H);
+  // Reference pressure: the mean over the fluid (the far field; a closed box drifts as a whole).
+  double psum = 0;
+  std::size_t pn = 0;
+  for (float v : f.pressure)
+    if (std::isfinite(v)) { psum += v; ++pn; }
+  const double p_ref = pn ? psum / double(pn) : 0.0;
+  // The line runs a quarter of a mean diameter above the grain tops (at least 2 cells above the
+  // lattice wall, which sits 0.2 R lower because of the hydraulic radius): "right above the surface".
+  double dmean = 0;
+  for (double r : fr_) dmean += 2 * r;
+  dmean /= std::max<std::size_t>(1, fr_.size());
+  const double clearance = std::max(2 * f.dx, 0.25 * dmean);
+  auto sp = probe::sample_surface_profiles(speed, pressure, shear, surface_x_, surface_top_, clearance, axis, H, p_ref);
+  out["pressure_reference_Pa"] = p_ref;
+  out["profile_clearance_m"] = clearance;
   io::CsvTable prof({"x_m", "x_over_H", "y_m", "speed_m_per_s", "pressure_Pa", "shear_stress_Pa"});
   for (std::size_t i = 0; i < sp.x.size(); ++i)
     prof.row({sp.x[i], sp.x_over_H[i], sp.y[i], sp.speed[i], sp.pressure[i], sp.shear[i]});

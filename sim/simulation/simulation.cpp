@@ -274,6 +274,7 @@ Simulation::Simulation(scene::SceneSpec spec) : spec_(std::move(spec)), impl_(st
     const auto& ct = s.grains.contact;
     cfg.grain.kn = ct.kn;
     cfg.grain.ks = ct.ks;
+    cfg.grain.kt = ct.kt;
     cfg.grain.mu = ct.friction;
     cfg.grain.has_shear = ct.friction > 0 && ct.ks > 0;
     cfg.grain.mu_roll = ct.rolling_friction;
