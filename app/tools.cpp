@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+
+#include "render/colour_range.hpp"
 
 #include "app/commands.hpp"
 #include "app/run.hpp"
@@ -86,6 +89,18 @@ int render_main(const RenderOptions& o) {
   if (fields.empty()) fields = {"speed"};
   std::string out = o.out.empty() ? (fs::path(o.rundir) / "frames").string() : o.out;
   fs::create_directories(out);
+  // One colour range per field for the whole sequence (no flicker): from the last snapshot,
+  // where the flow is developed, widened by the first.
+  std::map<std::string, render::ColourRange> range;
+  {
+    auto last = io::Snapshot::read(files.back());
+    auto first = io::Snapshot::read(files.front());
+    for (auto& f : fields) {
+      auto a = render::fix_range(render::select_field(last.view(), f), f);
+      auto b = render::fix_range(render::select_field(first.view(), f), f);
+      range[f] = render::merge(a, b);
+    }
+  }
   std::unique_ptr<render::FrameRenderer> r;
   int n = 0;
   for (std::size_t i = 0; i < files.size(); i += std::max(1, o.every)) {
@@ -97,6 +112,8 @@ int render_main(const RenderOptions& o) {
     for (auto& f : fields) {
       render::FrameStyle st;
       st.field = f;
+      st.lo = range[f].lo;
+      st.hi = range[f].hi;
       render::write_png(out + "/" + render::frame_filename(f, index), r->render(v, st), 1);
       ++n;
     }

@@ -96,7 +96,7 @@ int tradeoff_main(const TradeoffOptions& o) {
   for (std::size_t k = 0; k < cases.size(); ++k) {
     auto& c = cases[k];
     double dx = 0.1 / c.cells_per_d;
-    auto spec = scene::parse_scene_text(cylinder_scene(dx, c.model, c.wall, c.prec, o.quick ? 4.0 : 8.0), "tradeoff");
+    auto spec = scene::parse_scene_text(cylinder_scene(dx, c.model, c.wall, c.prec, o.quick ? 20.0 : 30.0), "tradeoff");
     double t0 = now_s();
     sim::Simulation s(spec);
     while (!s.finished()) s.step();
