@@ -46,6 +46,10 @@ int bed_main(const BedOptions& o) {
   b.contact.ks = g.contact.ks;
   b.contact.mu = g.contact.friction;
   b.contact.has_rolling = false;
+  // settled when the fastest grain stays below 2 % of sqrt(g D_mean) (~3.4 mm/s for 3 mm grains)
+  // for 0.02 s: the residual creep of the regularised friction is ~1e-3 m/s (dem/bed.hpp).
+  b.settle_speed_fraction = 0.02;
+  b.max_time = 20.0;
   std::fprintf(stderr, "building bed: width %.4g m, height %.4g m, D_mean %.4g m, polydispersity %.3g, seed %llu\n",
                b.width, b.height, b.mean_diameter, b.polydispersity, (unsigned long long)b.seed);
   auto bed = dem::build_bed(b);

@@ -19,13 +19,16 @@ std::string resolve(const scene::SceneSpec& s, const std::string& file) {
 }
 
 void check_inside(const scene::SceneSpec& s, const DiskSet& d, const std::string& where, const char* key) {
-  for (std::size_t i = 0; i < d.size(); ++i)
-    if (d.x[i] - d.r[i] < -1e-12 || d.x[i] + d.r[i] > s.lx + 1e-12 || d.y[i] - d.r[i] < -1e-12 ||
-        d.y[i] + d.r[i] > s.ly + 1e-12)
+  // A settled bed presses into its walls by the contact overlap (a few % of R): allowed up to 10 %.
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const double tol = 0.1 * d.r[i];
+    if (d.x[i] - d.r[i] < -tol || d.x[i] + d.r[i] > s.lx + tol || d.y[i] - d.r[i] < -tol ||
+        d.y[i] + d.r[i] > s.ly + tol)
       throw InputError(where, key, "disk " + std::to_string(i) + " at (" + std::to_string(d.x[i]) + ", " +
                                        std::to_string(d.y[i]) + ") m, radius " + std::to_string(d.r[i]) +
                                        " m lies outside the domain [0, " + std::to_string(s.lx) + "] x [0, " +
                                        std::to_string(s.ly) + "] m");
+  }
 }
 
 DiskSet from_bed(const dem::Bed& b, double hydraulic) {
@@ -51,6 +54,10 @@ dem::Bed generate(const scene::SceneSpec& s) {
   b.contact.ks = s.grains.contact.ks;
   b.contact.mu = s.grains.contact.friction;
   b.contact.has_rolling = false;
+  // settled when the fastest grain stays below 2 % of sqrt(g D_mean) (~3.4 mm/s for 3 mm grains)
+  // for 0.02 s: the residual creep of the regularised friction is ~1e-3 m/s (dem/bed.hpp).
+  b.settle_speed_fraction = 0.02;
+  b.max_time = 20.0;
   return dem::build_bed(b);
 }
 }  // namespace
