@@ -8,10 +8,14 @@
 //   1. boundary.static       domain walls / inlets / outlets / periodic wrap: pre-stream fills
 //                            of the halo ghost slots (lbm::wrap_periodic first, then walls).
 //   2. coupling.links        fixed bodies and grains: Bouzidi (or simple) ghost fill + Wen 2014
-//                            momentum exchange, with u_w from the grain velocity at the END of
-//                            the previous cycle (Feng, Han & Owen 2007 use the end-of-cycle
-//                            velocity; we do not average over the sub-steps). Grain forces get
-//                            the pending Aidun bookkeeping of the last solid-map update.
+//                            momentum exchange, with u_w from the grain velocities at the END of
+//                            the last two cycles, (U_n + U_{n-1}) / 2 (Feng, Han & Owen 2007 use
+//                            the end-of-cycle velocity; we do not average over the sub-steps,
+//                            but over two cycles: the mean has a zero at the Nyquist frequency
+//                            of the LBM step, which cuts the odd-even grain/fluid instability of
+//                            a grain resting on a wall or a grain; MovingGrains::wall_motion(),
+//                            moving_grains.hpp). Grain forces get the pending Aidun bookkeeping
+//                            of the last solid-map update.
 //                            Output: F_lu per body -> SI into DiskLoads (dem fx_ext, fy_ext, tz_ext).
 //   3. lbm.stream_collide    fused pull kernel, then Lattice::swap().
 //   4. dem x n_s             contacts + integrate, n_s sub-steps of dt_LB / n_s with the
@@ -19,7 +23,9 @@
 //                            fluid does not carry; body_force.hpp).
 //   5. coupling.update_solid_map   new positions: cover (momentum to the grain), uncover
 //                            (refill f^eq(rho_bar, u_w) + f^neq, momentum from the grain), links
-//                            rebuilt in each grain's bounding box; guard on grain speed.
+//                            rebuilt in the bounding box of each grain that moved (beyond
+//                            MovingGrainsOptions::relink_tolerance) or whose surroundings
+//                            changed; guard on grain speed. Cost O(cells near moving grains).
 // Fixed bodies (obstacles, fixed beds) skip stage 5: their links are built once
 // (build_fixed_disks / build_static_links).
 //
@@ -50,9 +56,11 @@ class CoupledStepper {
     fill_(lat, set, motion, forces);
   }
   // Stage 2 for grains: fill + momentum exchange + pending bookkeeping of the last update.
+  // `motion` is the one passed to the last update_solid_map() (or initialise()); the links see
+  // its positions and the two-cycle mean velocity (grains.wall_motion()).
   void links(lbm::Lattice<T>& lat, MovingGrains<T>& grains, const BodyMotion& motion,
              BodyForces& forces) const {
-    fill_(lat, grains.links(), motion, forces);
+    fill_(lat, grains.links(), grains.wall_motion(motion), forces);
     grains.take_bookkeeping(forces);
   }
   // Stage 5.

@@ -30,6 +30,11 @@ struct LinkSet {
   Grid grid;
   std::vector<Link> links;
   std::vector<std::uint32_t> body_begin{0};
+  // Reference pressure removed from each body's momentum exchange (wall_fill.hpp): false, the
+  // lattice reference rho0 = 1 (static sets: walls, obstacles; keeps the momentum balance of a
+  // closed box exact); true, the body's own mean wall density (moving grains: a grain partly
+  // dry, against a wall or another grain, feels no force from a uniform pressure level).
+  bool local_reference = false;
 
   std::size_t n_bodies() const { return body_begin.size() - 1; }
   std::size_t size() const { return links.size(); }

@@ -19,6 +19,11 @@ namespace {
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 constexpr std::uint32_t kReleasing = kNone - 1;
 constexpr std::size_t kMaxWarnings = 100;
+// Above this many grains to rebuild in one update the per-grain passes run in parallel; below,
+// an OpenMP fork/join (which on a loaded machine can cost a scheduler time slice, ms) is far
+// more than the work (~1-3 us per grain).
+constexpr std::size_t kParallelGrains = 1024;
+constexpr std::uint8_t kDirtyNow = 1, kDirtyCover = 2;
 
 inline double feq(int i, double rho, double ux, double uy) {
   const double cu = kCx[i] * ux + kCy[i] * uy;
@@ -49,16 +54,17 @@ template <class T>
 MovingGrains<T>::MovingGrains(const Grid& g, MovingGrainsOptions opt)
     : grid_(g), opt_(std::move(opt)), owner_(g.cells_with_halo(), kNone) {
   links_.grid = g;
+  links_.local_reference = true;
 }
 
 template <class T>
 void MovingGrains<T>::guard(const BodyMotion& m) const {
+  const double lim2 = opt_.max_cells_per_step * opt_.max_cells_per_step;
   for (std::size_t b = 0; b < m.size(); ++b) {
-    const double d = std::hypot(grid_.image_dx(m.x[b] - prev_x_[b]),
-                                grid_.image_dy(m.y[b] - prev_y_[b]));
-    const double v = std::hypot(m.ux[b], m.uy[b]);
-    const double worst = std::max(d, v);
-    if (worst > opt_.max_cells_per_step) {
+    const double ddx = grid_.image_dx(m.x[b] - prev_x_[b]), ddy = grid_.image_dy(m.y[b] - prev_y_[b]);
+    const double d2 = ddx * ddx + ddy * ddy, v2 = m.ux[b] * m.ux[b] + m.uy[b] * m.uy[b];
+    if (!(std::max(d2, v2) <= lim2)) {  // also catches NaN
+      const double worst = std::sqrt(std::max(d2, v2));
       const LatticeScale& s = opt_.scale;
       char msg[768];
       std::snprintf(msg, sizeof msg,
@@ -77,7 +83,7 @@ void MovingGrains<T>::guard(const BodyMotion& m) const {
 
 template <class T>
 void MovingGrains<T>::report_edges(const BodyMotion& m) {
-  for (std::size_t b = 0; b < m.size(); ++b) {
+  for (const std::uint32_t b : todo_) {  // only rebuilt grains can have changed
     if (warned_[b] || warnings_.size() >= kMaxWarnings) continue;
     std::string why;
     if (clipped_[b]) why = "extends beyond a closed domain edge (cells outside skipped)";
@@ -101,72 +107,203 @@ void MovingGrains<T>::initialise(lbm::Lattice<T>& lat, const BodyMotion& m) {
   grain_links_.assign(n, {});
   clipped_.assign(n, 0);
   warned_.assign(n, 0);
+  dirty_.assign(n, 0);
+  todo_.clear();
+  todo_.reserve(n);
+  built_x_.assign(n, 0.0);
+  built_y_.assign(n, 0.0);
+  built_r_.assign(n, 0.0);
+  margin_.assign(n, 0.0);
   pending_.resize(n);
   prev_x_ = m.x;
   prev_y_ = m.y;
-  mark_and_link(lat, m, true);
+  last_ux_ = prev_ux_ = m.ux;
+  last_uy_ = prev_uy_ = m.uy;
+  last_omega_ = prev_omega_ = m.omega;
+  wall_ = m;
+  links_.body_begin.reserve(n + 1);
+  rebuild(lat, m, true);
+}
+
+template <class T>
+const BodyMotion& MovingGrains<T>::wall_motion(const BodyMotion& m) {
+  ensure(m.size() == prev_ux_.size(), "MovingGrains::wall_motion: grain count changed");
+  const std::size_t n = m.size();
+  if (wall_.size() != n) wall_.resize(n);
+  for (std::size_t b = 0; b < n; ++b) {
+    wall_.x[b] = m.x[b];
+    wall_.y[b] = m.y[b];
+    wall_.r[b] = m.r[b];
+    wall_.ux[b] = 0.5 * (m.ux[b] + prev_ux_[b]);
+    wall_.uy[b] = 0.5 * (m.uy[b] + prev_uy_[b]);
+    wall_.omega[b] = 0.5 * (m.omega[b] + prev_omega_[b]);
+  }
+  return wall_;
 }
 
 template <class T>
 void MovingGrains<T>::update(lbm::Lattice<T>& lat, const BodyMotion& m) {
   ensure(m.size() == covered_.size(), "MovingGrains::update: grain count changed");
   guard(m);
-  mark_and_link(lat, m, false);
-  prev_x_ = m.x;
-  prev_y_ = m.y;
+  // Velocities of the cycle before this one: the refill below and the next links() use the
+  // mean of the new end-of-cycle velocity and the previous one (wall_motion()).
+  std::swap(prev_ux_, last_ux_);
+  std::swap(prev_uy_, last_uy_);
+  std::swap(prev_omega_, last_omega_);
+  std::copy(m.ux.begin(), m.ux.end(), last_ux_.begin());
+  std::copy(m.uy.begin(), m.uy.end(), last_uy_.begin());
+  std::copy(m.omega.begin(), m.omega.end(), last_omega_.begin());
+  wall_motion(m);
+  rebuild(lat, m, false);
+  std::copy(m.x.begin(), m.x.end(), prev_x_.begin());
+  std::copy(m.y.begin(), m.y.end(), prev_y_.begin());
+}
+
+// New cover of grain b into scratch_[b] (sorted), its clip state and margin (a lower bound of
+// the distance of the nearest cell centre to the circle, over the box grown by one: cells
+// further out are more than a cell away). Read-only on shared state.
+template <class T>
+bool MovingGrains<T>::cover_of(std::size_t b, const BodyMotion& m, const std::uint8_t* flags) {
+  const Grid& g = grid_;
+  auto& cov = scratch_[b];
+  cov.clear();
+  const double X = m.x[b], Y = m.y[b], r = m.r[b];
+  bool clipped = false, sorted = true;
+  double margin = 1e300;  // lower bound of min |d - r|: |d^2 - r^2| / (d + r), d + r < 2 r + 3
+  const double inv_sum = 1.0 / (2.0 * r + 3.0);
+  const int x0 = int(std::floor(X - r - 0.5)), x1 = int(std::ceil(X + r - 0.5));
+  const int y0 = int(std::floor(Y - r - 0.5)), y1 = int(std::ceil(Y + r - 0.5));
+  for (int y = y0 - 1; y <= y1 + 1; ++y)
+    for (int x = x0 - 1; x <= x1 + 1; ++x) {
+      const double dx = x + 0.5 - X, dy = y + 0.5 - Y;
+      const double d2 = dx * dx + dy * dy;
+      margin = std::min(margin, std::abs(d2 - r * r) * inv_sum);
+      if (d2 >= r * r) continue;
+      int wx = x, wy = y;
+      if (!g.wrap(wx, wy)) { clipped = true; continue; }
+      const std::size_t c = g.idx(wx, wy);
+      if (flags[c] == lbm::kSolid && owner_[c] == kNone) continue;  // static geometry
+      if (!cov.empty() && cov.back() >= c) sorted = false;            // wrapped
+      cov.push_back(std::uint32_t(c));
+    }
+  if (!sorted) std::sort(cov.begin(), cov.end());
+  margin_[b] = margin;
+  return clipped;
+}
+
+// Links of grain b from its covered cells: every (x_f, q) with x_f fluid and x_f + c_q a cell
+// of b, each exactly once (x_f + c_q is unique). Read-only on shared state.
+template <class T>
+void MovingGrains<T>::links_of(std::size_t b, const BodyMotion& m, const std::uint8_t* flags) {
+  const Grid& g = grid_;
+  auto& out = grain_links_[b];
+  out.clear();
+  const double X = m.x[b], Y = m.y[b], r = m.r[b];
+  // Fast path: the cells and their 2-neighbourhood inside the domain, no wrap (index offsets).
+  const bool inner = X - r - 3 >= 0 && X + r + 3 < g.nx && Y - r - 3 >= 0 && Y + r + 3 < g.ny;
+  const long stride = g.stride();
+  for (std::uint32_t s : covered_[b]) {
+    const int sy = int(s / std::uint32_t(stride)) - 1, sx = int(s - (sy + 1) * stride) - 1;
+    for (int q = 1; q < kQ; ++q) {
+      int fx = sx - kCx[q], fy = sy - kCy[q];
+      std::size_t c;
+      bool second = false;
+      if (inner) {
+        const long off = kCx[q] + kCy[q] * stride;
+        c = std::size_t(long(s) - off);
+        if (flags[c] != lbm::kFluid) continue;
+        second = flags[std::size_t(long(c) - off)] == lbm::kFluid;
+      } else {
+        if (!g.wrap(fx, fy)) continue;  // beyond a closed edge: the domain boundary's
+        c = g.idx(fx, fy);
+        if (flags[c] != lbm::kFluid) continue;
+        int bx = fx - kCx[q], by = fy - kCy[q];
+        second = g.wrap(bx, by) && flags[g.idx(bx, by)] == lbm::kFluid;
+      }
+      double d = circle_link_fraction(g.image_dx(fx + 0.5 - X), g.image_dy(fy + 0.5 - Y), q, 0.0,
+                                      0.0, r);
+      if (!(d > 0)) d = 1.0;  // grazing link at round-off
+      out.push_back(Link{std::uint32_t(c), std::uint8_t(q), float(std::min(d, 1.0)),
+                         std::uint32_t(b), second});
+    }
+  }
+}
+
+// A cell changed state (or owner): the links of every grain owning a cell within 2 cells
+// (fluid node at distance 1, Bouzidi second node at distance 2) must be rebuilt.
+template <class T>
+void MovingGrains<T>::mark_neighbours_dirty(std::uint32_t cell) {
+  const Grid& g = grid_;
+  const int cx = g.cell_x(cell), cy = g.cell_y(cell);
+  const std::uint32_t n = std::uint32_t(dirty_.size());
+  for (int dy = -2; dy <= 2; ++dy)
+    for (int dx = -2; dx <= 2; ++dx) {
+      int x = cx + dx, y = cy + dy;
+      if (!g.wrap(x, y)) continue;
+      const std::uint32_t o = owner_[g.idx(x, y)];
+      if (o < n) dirty_[o] |= kDirtyNow;
+    }
 }
 
 template <class T>
-void MovingGrains<T>::mark_and_link(lbm::Lattice<T>& lat, const BodyMotion& m, bool first) {
+void MovingGrains<T>::rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool first) {
   const Grid& g = grid_;
   std::uint8_t* flags = lat.flags();
   T* src[kQ];
   for (int i = 0; i < kQ; ++i) src[i] = lat.src(i);
-  const long n = long(m.size());
+  const std::size_t n = m.size();
 
-  // 1. New cover per grain (parallel, read-only on shared state).
-#pragma omp parallel for schedule(dynamic, 16) if (n > 32)
-  for (long b = 0; b < n; ++b) {
-    auto& cov = scratch_[b];
-    cov.clear();
-    const double X = m.x[b], Y = m.y[b], r = m.r[b];
-    bool clipped = false;
-    for (int y = int(std::floor(Y - r - 0.5)); y <= int(std::ceil(Y + r - 0.5)); ++y)
-      for (int x = int(std::floor(X - r - 0.5)); x <= int(std::ceil(X + r - 0.5)); ++x) {
-        const double dx = x + 0.5 - X, dy = y + 0.5 - Y;
-        if (dx * dx + dy * dy >= r * r) continue;
-        int wx = x, wy = y;
-        if (!g.wrap(wx, wy)) { clipped = true; continue; }
-        const std::size_t c = g.idx(wx, wy);
-        if (flags[c] == lbm::kSolid && owner_[c] == kNone) continue;  // static geometry
-        cov.push_back(std::uint32_t(c));
-      }
-    std::sort(cov.begin(), cov.end());
-    clipped_[b] = clipped;
+  // 0. Which grains: moved beyond the tolerance (or enough to change the cover), radius
+  //    changed, or a neighbour changed a cell near them in the last update.
+  todo_.clear();
+  const double tol2 = opt_.relink_tolerance * opt_.relink_tolerance;
+  for (std::size_t b = 0; b < n; ++b) {
+    const std::uint8_t was = dirty_[b];
+    dirty_[b] = 0;
+    bool need = first || (was & kDirtyCover) || m.r[b] != built_r_[b] || opt_.relink_tolerance <= 0;
+    if (!need) {
+      const double ddx = g.image_dx(m.x[b] - built_x_[b]), ddy = g.image_dy(m.y[b] - built_y_[b]);
+      const double d2 = ddx * ddx + ddy * ddy;
+      need = !(d2 <= tol2) || (d2 > 0 && d2 >= margin_[b] * margin_[b]);
+    }
+    if (need) todo_.push_back(std::uint32_t(b));
+  }
+  const long nt = long(todo_.size());
+
+  // 1. New cover per grain to rebuild (parallel only for many grains; per-grain buffers).
+#pragma omp parallel for schedule(dynamic, 16) if (todo_.size() > kParallelGrains)
+  for (long k = 0; k < nt; ++k) {
+    const std::uint32_t b = todo_[k];
+    clipped_[b] = cover_of(b, m, flags);
+    built_x_[b] = m.x[b];
+    built_y_[b] = m.y[b];
+    built_r_[b] = m.r[b];
   }
 
   // 2. Releases (serial, grain order): old cover minus new cover.
   released_.clear();
-  for (long b = 0; b < n; ++b) {
+  for (const std::uint32_t b : todo_) {
     const auto& now = scratch_[b];
     for (std::uint32_t c : covered_[b]) {
       if (std::binary_search(now.begin(), now.end(), c)) continue;
-      if (owner_[c] != std::uint32_t(b)) continue;
+      if (owner_[c] != b) continue;
       owner_[c] = kReleasing;
       flags[c] = lbm::kFluid;
-      released_.push_back({c, std::uint32_t(b)});
+      released_.push_back({c, b});
     }
   }
+  for (const Released& rel : released_) mark_neighbours_dirty(rel.cell);
   // 3. Covers (serial): fluid cells entering a grain give it their momentum (Aidun 1998).
-  for (long b = 0; b < n; ++b) {
+  for (const std::uint32_t b : todo_) {
     auto& now = scratch_[b];
     std::size_t kept = 0;
     for (std::uint32_t c : now) {
-      if (owner_[c] == std::uint32_t(b)) { now[kept++] = c; continue; }
+      if (owner_[c] == b) { now[kept++] = c; continue; }
       if (owner_[c] == kReleasing) {  // handed from one grain to another: no fluid in between
-        owner_[c] = std::uint32_t(b);
+        owner_[c] = b;
         flags[c] = lbm::kSolid;
         now[kept++] = c;
+        mark_neighbours_dirty(c);
         continue;
       }
       if (owner_[c] != kNone || flags[c] != lbm::kFluid) continue;  // another grain's cell
@@ -179,20 +316,23 @@ void MovingGrains<T>::mark_and_link(lbm::Lattice<T>& lat, const BodyMotion& m, b
         pending_.fy[b] += jy;
         pending_.tz[b] += rx * jy - ry * jx;
       }
-      owner_[c] = std::uint32_t(b);
+      owner_[c] = b;
       flags[c] = lbm::kSolid;
       now[kept++] = c;
+      if (!first) mark_neighbours_dirty(c);
     }
     now.resize(kept);
     std::swap(covered_[b], now);
   }
-  // 4. Refill released nodes (serial; neighbours still releasing are not used as sources).
+  // 4. Refill released nodes (serial; neighbours still releasing are not used as sources), with
+  //    the wall velocity the links see (wall_: two-cycle mean, see the header).
+  const BodyMotion& w = first ? m : wall_;
   for (const Released& rel : released_) {
     const std::uint32_t c = rel.cell, b = rel.grain;
     if (owner_[c] != kReleasing) continue;  // re-covered by another grain
     const int x = g.cell_x(c), y = g.cell_y(c);
     const double rx = g.image_dx(x + 0.5 - m.x[b]), ry = g.image_dy(y + 0.5 - m.y[b]);
-    const double uwx = m.ux[b] - m.omega[b] * ry, uwy = m.uy[b] + m.omega[b] * rx;
+    const double uwx = w.ux[b] - w.omega[b] * ry, uwy = w.uy[b] + w.omega[b] * rx;
     double rho_sum = 0;
     int n_fluid = 0, best_q = -1;
     double best_dot = -1e300;
@@ -227,36 +367,42 @@ void MovingGrains<T>::mark_and_link(lbm::Lattice<T>& lat, const BodyMotion& m, b
   for (const Released& rel : released_)
     if (owner_[rel.cell] == kReleasing) owner_[rel.cell] = kNone;
 
-  // 5. Links per grain (parallel, read-only on flags/owner), then flattened in grain order.
-#pragma omp parallel for schedule(dynamic, 16) if (n > 32)
-  for (long b = 0; b < n; ++b) {
-    auto& out = grain_links_[b];
-    out.clear();
-    const double X = m.x[b], Y = m.y[b], r = m.r[b];
-    for (int y = int(std::floor(Y - r - 0.5)) - 1; y <= int(std::ceil(Y + r - 0.5)) + 1; ++y)
-      for (int x = int(std::floor(X - r - 0.5)) - 1; x <= int(std::ceil(X + r - 0.5)) + 1; ++x) {
-        int wx = x, wy = y;
-        if (!g.wrap(wx, wy)) continue;
-        const std::size_t c = g.idx(wx, wy);
-        if (flags[c] != lbm::kFluid) continue;
-        for (int q = 1; q < kQ; ++q) {
-          int nx = wx + kCx[q], ny = wy + kCy[q];
-          if (!g.wrap(nx, ny)) continue;
-          if (owner_[g.idx(nx, ny)] != std::uint32_t(b)) continue;
-          double d = circle_link_fraction(x + 0.5, y + 0.5, q, X, Y, r);
-          if (!(d > 0)) d = 1.0;  // grazing link at round-off
-          int bx = wx - kCx[q], by = wy - kCy[q];
-          const bool second = g.wrap(bx, by) && flags[g.idx(bx, by)] == lbm::kFluid;
-          out.push_back(Link{std::uint32_t(c), std::uint8_t(q), float(std::min(d, 1.0)),
-                             std::uint32_t(b), second});
-        }
+  // 5. Links of the rebuilt grains and of those next to a changed cell (parallel only for
+  //    many grains; read-only on flags/owner), then flattened in grain order if any changed.
+  //    A grain marked only by a neighbour recomputes its cover next update (a cell released
+  //    inside its circle by another grain is then taken over).
+  // todo_[0, nt): the grains of step 0, in grain order (sorted).
+  for (std::size_t b = 0; b < n; ++b)
+    if (dirty_[b] & kDirtyNow) {
+      if (!std::binary_search(todo_.begin(), todo_.begin() + nt, std::uint32_t(b))) {
+        todo_.push_back(std::uint32_t(b));
+        dirty_[b] = kDirtyCover;
+      } else {
+        dirty_[b] = 0;
       }
+    }
+  rebuilt_ = todo_.size();
+  const long nl = long(todo_.size());
+#pragma omp parallel for schedule(dynamic, 16) if (todo_.size() > kParallelGrains)
+  for (long k = 0; k < nl; ++k) links_of(todo_[k], m, flags);
+  bool in_place = links_.body_begin.size() == n + 1;
+  for (long k = 0; k < nl && in_place; ++k) {
+    const std::uint32_t b = todo_[k];
+    in_place = grain_links_[b].size() == links_.count(b);
   }
-  links_.links.clear();
-  links_.body_begin.assign(1, 0);
-  for (long b = 0; b < n; ++b) {
-    links_.links.insert(links_.links.end(), grain_links_[b].begin(), grain_links_[b].end());
-    links_.body_begin.push_back(std::uint32_t(links_.links.size()));
+  if (in_place) {  // same link counts: overwrite the rebuilt grains' ranges only
+    for (long k = 0; k < nl; ++k) {
+      const std::uint32_t b = todo_[k];
+      std::copy(grain_links_[b].begin(), grain_links_[b].end(),
+                links_.links.begin() + links_.body_begin[b]);
+    }
+  } else {
+    links_.links.clear();
+    links_.body_begin.assign(1, 0);
+    for (std::size_t b = 0; b < n; ++b) {
+      links_.links.insert(links_.links.end(), grain_links_[b].begin(), grain_links_[b].end());
+      links_.body_begin.push_back(std::uint32_t(links_.links.size()));
+    }
   }
   report_edges(m);
 }
@@ -280,9 +426,12 @@ std::size_t MovingGrains<T>::bytes_allocated() const {
   for (const auto& v : grain_links_) b += v.capacity() * sizeof(Link);
   b += (covered_.capacity() + scratch_.capacity()) * sizeof(std::vector<std::uint32_t>);
   b += grain_links_.capacity() * sizeof(std::vector<Link>);
-  b += clipped_.capacity() + warned_.capacity() + released_.capacity() * sizeof(Released);
-  b += (prev_x_.capacity() + prev_y_.capacity()) * sizeof(double);
-  b += pending_.bytes_allocated() + links_.bytes_allocated();
+  b += clipped_.capacity() + warned_.capacity() + dirty_.capacity() +
+       todo_.capacity() * sizeof(std::uint32_t) + released_.capacity() * sizeof(Released);
+  for (const auto* v : {&built_x_, &built_y_, &built_r_, &margin_, &prev_x_, &prev_y_, &last_ux_,
+                        &last_uy_, &last_omega_, &prev_ux_, &prev_uy_, &prev_omega_})
+    b += v->capacity() * sizeof(double);
+  b += wall_.bytes_allocated() + pending_.bytes_allocated() + links_.bytes_allocated();
   for (const auto& w : warnings_) b += w.capacity();
   return b;
 }

@@ -1,9 +1,15 @@
 #pragma once
 // [SECTION] MovingGrains<T>: solid map, links, refill and momentum bookkeeping of DEM grains.
 //
-// Each LBM step (after the DEM sub-steps) update() re-marks the cells of every grain and
-// rebuilds its links, touching only the bounding box of each grain (never a full-lattice
-// sweep): cost ~ (2 r_h + 3)^2 cells per grain, e.g. ~150 cell tests at r_h = 5 cells.
+// Each LBM step (after the DEM sub-steps) update() re-marks the cells of the grains that need it
+// and rebuilds their links, touching only the bounding box of each such grain (never a
+// full-lattice sweep, no allocation once the buffers have grown):
+//  * A grain is rebuilt (cover, refill, bookkeeping, links) when it moved more than
+//    min(relink_tolerance, margin) since its last rebuild (margin: distance of the nearest cell
+//    centre to its circle then, so a smaller move cannot change its cover), when its radius
+//    changed, or when a cell within 2 cells of it changed state (its links or their Bouzidi
+//    second node may have changed). A bed at rest costs ~nothing; a moving grain costs
+//    ~(2 r_h + 3)^2 cell tests + 8 x covered cells link tests (~100 links at r_h = 2.5-5).
 //  * Owner map (4 B/cell, the only per-cell array here): which grain covers a cell; cells that
 //    are solid with no owner belong to static geometry and are never touched.
 //  * Covered cells (fluid -> solid): Aidun, Lu & Ding 1998 (JFM 373:287) bookkeeping: the
@@ -16,6 +22,15 @@
 //    strain rate; it has zero mass and momentum). Bookkeeping: -rho_bar u_w per released node.
 //    The bookkeeping impulses (lattice momentum per step = force) are kept per grain and added
 //    to the momentum-exchange force of the next links() call (take_bookkeeping()).
+//  * Wall velocity seen by the fluid (links and refill): wall_motion(), the MEAN of the
+//    end-of-cycle velocities of the last two cycles, (U_n + U_{n-1}) / 2. Why: a grain resting
+//    on a wall (or on another grain) leaves a 1-cell fluid gap between two bounce-back surfaces;
+//    its populations bounce across it with a 2-step period, an undamped (collision-invariant)
+//    lattice mode. Fed with the raw U_n, the explicit coupling closes a loop at the Nyquist
+//    frequency of the LBM step (grain velocity alternating +/- each step pumps that mode, whose
+//    force response near a wall is ~10^2-10^4 x the bulk one, > 2 m per unit velocity): the
+//    grain and the gap cell then blow up together (tests/coupling/test_resting_bed.cpp). The
+//    two-cycle mean has a zero at that frequency and lags by half a step only (O(dt dU/dt)).
 //  * Guard: a grain moving more than max_cells_per_step cells in one LBM step throws
 //    je::InstabilityError (grain id, speed, limit, fix in SI).
 //  * Domain edges: cells beyond a closed edge are skipped (the domain boundary owns them), so a
@@ -40,6 +55,9 @@ struct Segment {  // lattice coordinates (e.g. an inlet on the domain edge)
 
 struct MovingGrainsOptions {
   double max_cells_per_step = 0.5;  // guard (fraction of a cell per LBM step)
+  // A grain that moved less than this (lattice lengths) since its last rebuild keeps its links
+  // (Bouzidi fractions then off by at most this much); 0: rebuild every grain every step.
+  double relink_tolerance = 1e-3;
   bool refill_nonequilibrium = true;  // false: plain f^eq(rho_bar, u_w) refill
   LatticeScale scale;                 // only for SI in the diagnostics
   std::vector<Segment> inlets;        // a grain touching one is reported
@@ -57,6 +75,11 @@ class MovingGrains {
   void update(lbm::Lattice<T>& lat, const BodyMotion& motion);
 
   const LinkSet& links() const { return links_; }
+  // The motion the links see: positions and radii of `m` (the motion last passed to update()
+  // or initialise()), velocities (m + velocities of the cycle before) / 2; see above.
+  const BodyMotion& wall_motion(const BodyMotion& m);
+  // Grains rebuilt by the last update() (diagnostics, tests).
+  std::size_t rebuilt_last_update() const { return rebuilt_; }
   // Adds the pending Aidun bookkeeping impulses to `forces` (lattice units) and clears them.
   void take_bookkeeping(BodyForces& forces);
   const BodyForces& pending_bookkeeping() const { return pending_; }
@@ -65,7 +88,10 @@ class MovingGrains {
   std::size_t bytes_allocated() const;
 
  private:
-  void mark_and_link(lbm::Lattice<T>& lat, const BodyMotion& m, bool first);
+  void rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool first);
+  bool cover_of(std::size_t b, const BodyMotion& m, const std::uint8_t* flags);
+  void links_of(std::size_t b, const BodyMotion& m, const std::uint8_t* flags);
+  void mark_neighbours_dirty(std::uint32_t cell);
   void guard(const BodyMotion& m) const;
   void report_edges(const BodyMotion& m);
 
@@ -76,12 +102,19 @@ class MovingGrains {
   std::vector<std::vector<std::uint32_t>> scratch_;    // per grain, new cover
   std::vector<std::vector<Link>> grain_links_;         // per grain
   std::vector<std::uint8_t> clipped_, warned_;
+  std::vector<std::uint8_t> dirty_;                    // 1: rebuild links now, 2: cover next step
+  std::vector<std::uint32_t> todo_;                    // grains rebuilt this update
+  std::vector<double> built_x_, built_y_, built_r_, margin_;  // state at the last rebuild
   struct Released { std::uint32_t cell, grain; };
   std::vector<Released> released_;
   std::vector<double> prev_x_, prev_y_;
+  std::vector<double> last_ux_, last_uy_, last_omega_;  // velocities passed to the last update
+  std::vector<double> prev_ux_, prev_uy_, prev_omega_;  // ... and to the one before
+  BodyMotion wall_;                                     // wall_motion() buffer
   BodyForces pending_;
   LinkSet links_;
   std::vector<std::string> warnings_;
+  std::size_t rebuilt_ = 0;
 };
 
 extern template class MovingGrains<float>;

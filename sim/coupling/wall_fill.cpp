@@ -42,28 +42,50 @@ void fill(lbm::Lattice<T>& lat, const LinkSet& ls, const BodyMotion& m, BodyForc
   long off[lbm::kQ];
   for (int q = 0; q < lbm::kQ; ++q) off[q] = g.offset(q);
   const long nb = long(ls.n_bodies());
+  const bool local_ref = ls.local_reference;
+  const std::uint32_t stride = std::uint32_t(g.stride());
 #pragma omp parallel for schedule(dynamic, 8) if (ls.size() > 4096)
   for (long b = 0; b < nb; ++b) {
     const double X = m.x[b], Y = m.y[b], U = m.ux[b], V = m.uy[b], W = m.omega[b];
     double fx = 0, fy = 0, tz = 0;
+    // For the body's own reference density: sum (f*_i + f_ibar), sum 2 w_i, sum 2 w_i c_i and
+    // its moment (wall_fill.hpp, reference pressure).
+    double sum_f = 0, sum_w = 0, cwx = 0, cwy = 0, cwt = 0;
     for (std::uint32_t k = ls.body_begin[b]; k < ls.body_begin[b + 1]; ++k) {
       const Link& l = ls.links[k];
       const int q = l.q;
       const double ex = kCx[q], ey = kCy[q];
-      const double rx = g.image_dx(g.cell_x(l.cell) + 0.5 + l.delta * ex - X);
-      const double ry = g.image_dy(g.cell_y(l.cell) + 0.5 + l.delta * ey - Y);
+      const std::uint32_t row = l.cell / stride;  // one division: cell_y + 1
+      const double rx = g.image_dx(double(l.cell - row * stride) - 0.5 + l.delta * ex - X);
+      const double ry = g.image_dy(double(row) - 0.5 + l.delta * ey - Y);
       const double uwx = U - W * ry, uwy = V + W * rx;
       const double cu = ex * uwx + ey * uwy;
       const double fi = src[q][l.cell];
       const T val = T(bounce<K>(src, l, off[q], cu));
       src[kOpp[q]][l.cell + off[q]] = val;
-      // Wen 2014: dF = (c_i - u_w) f*_i - (c_ibar - u_w) f_ibar
+      // Wen 2014: dF = (c_i - u_w) f*_i - (c_ibar - u_w) f_ibar, less the reference-pressure
+      // part 2 w_i rho0 c_i (zero summed over a closed surface; see wall_fill.hpp).
       const double fb = double(val);
-      const double dfx = ex * (fi + fb) - uwx * (fi - fb);
-      const double dfy = ey * (fi + fb) - uwy * (fi - fb);
+      const double w2 = 2.0 * kW[q];
+      const double fsum = fi + fb - w2;
+      const double dfx = ex * fsum - uwx * (fi - fb);
+      const double dfy = ey * fsum - uwy * (fi - fb);
       fx += dfx;
       fy += dfy;
       tz += rx * dfy - ry * dfx;
+      if (local_ref) {
+        sum_f += fsum;
+        sum_w += w2;
+        cwx += w2 * ex;
+        cwy += w2 * ey;
+        cwt += w2 * (rx * ey - ry * ex);
+      }
+    }
+    if (local_ref && sum_w > 0) {  // reference rho0 -> the body's mean wall density
+      const double drho = sum_f / sum_w;
+      fx -= drho * cwx;
+      fy -= drho * cwy;
+      tz -= drho * cwt;
     }
     out.fx[b] = fx;
     out.fy[b] = fy;

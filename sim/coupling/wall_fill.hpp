@@ -23,6 +23,21 @@
 // spurious force proportional to the body velocity; Wen's form removes it by measuring the
 // momentum relative to the wall, so the force on a body at rest in a flow at -U equals the
 // force on the body moving at U in fluid at rest (tested).
+// Reference pressure: the populations carry the lattice reference density rho0 = 1, i.e. a
+// pressure rho0 c_s^2 = 1/3 (in SI rho_f c_s^2, tens of kPa) that is no physical load: each
+// link's share of it, 2 w_i rho_ref c_i, is subtracted from dF (and from its torque). Summed
+// over a closed surface that share is exactly zero (links along +c_i and -c_i pair up), so a
+// fully wetted body is unchanged to round-off. A body whose surface is only partly wetted (a
+// grain whose cells touch the domain edge, another grain's cells or static solid) would
+// otherwise get rho c_s^2 times its dry projected length: ~0.05-1.7 lattice force units per
+// grain at r_h ~2.5 cells, 10^2-10^4 x the buoyant weight of a bed grain, which threw the
+// grains of a bed at rest. rho_ref (LinkSet::local_reference):
+//  * static sets (walls, obstacles, fixed beds): rho_ref = rho0 = 1, so the forces on all the
+//    surfaces closing a fluid region still sum to its exact momentum change;
+//  * moving grains: rho_ref = the body's mean wall density sum(f*_i + f_ibar) / sum(2 w_i), so
+//    a uniform pressure level (e.g. the slow density rise of a closed box fed by an inlet) puts
+//    no force on a partly dry grain either: the dry part is taken at the mean wetted pressure.
+// (The fluid carries no hydrostatic pressure either; body_force.hpp.)
 // Output per body, lattice units, overwriting `out` for the bodies of this set.
 //
 // Determinism: each body is summed by one thread in link order (OpenMP over bodies); ghost

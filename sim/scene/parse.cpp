@@ -569,7 +569,8 @@ SceneSpec build_spec(const toml::table& root, const Ctx& c) {
 
   // [onset]
   auto on = section(c, root, "onset");
-  on.allow({"threshold", "stop_at_onset", "record"});
+  on.allow({"threshold", "stop_at_onset", "record", "candidates"});
+  s.onset.candidates = on.choice("candidates", "surface", {"surface", "all"});
   s.onset.threshold = on.number("threshold", 0.1, 0.0, 10.0, "of the grain diameter", true);
   s.onset.stop_at_onset = on.boolean("stop_at_onset", false);
   s.onset.record = int(on.integer("record", 5, 1, 1000));

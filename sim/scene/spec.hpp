@@ -104,6 +104,7 @@ struct OnsetSpec {
   double threshold = 0.1;     // displacement / own diameter counted as "moved"
   bool stop_at_onset = false;
   int record = 5;             // number of first movers recorded
+  std::string candidates = "surface";  // "surface": exposed grains only; "all"
 };
 
 struct AnalysisSpec {

@@ -48,9 +48,23 @@ Analysis::Analysis(const scene::SceneSpec& s, const units::Preflight& p, const D
   if (s.has(Effect::Grains) && !sx_.empty()) {
     io::Json dummy;
     surface(sx_, sy_, sr_, prominent_grains_, dummy, "grains");
-    std::vector<double> d(sr_.size());
-    for (std::size_t i = 0; i < d.size(); ++i) d[i] = 2 * sr_[i];
-    onset_ = std::make_unique<probe::FirstMotionDetector>(sx_, sy_, d, s.onset.threshold, axis, H,
+    // Candidates for first motion: the grains exposed to the fluid (surface grains), unless
+    // onset.candidates = "all". Erosion starts at the surface; a deep grain shifting by 0.1 D is
+    // compaction or creep of the regularised contacts, not erosion.
+    cand_.clear();
+    if (s.onset.candidates == "all")
+      for (std::size_t i = 0; i < sx_.size(); ++i) cand_.push_back(i);
+    else
+      cand_ = surface_ids_;
+    std::vector<double> cx, cy, d;
+    for (auto i : cand_) {
+      cx.push_back(sx_[i]);
+      cy.push_back(sy_[i]);
+      d.push_back(2 * sr_[i]);
+    }
+    cx_.resize(cand_.size());
+    cy_.resize(cand_.size());
+    onset_ = std::make_unique<probe::FirstMotionDetector>(cx, cy, d, s.onset.threshold, axis, H,
                                                           std::size_t(s.onset.record));
     onset_check_every_ = 1e-3;  // s between displacement checks (persistence: 3 checks)
   }
@@ -82,14 +96,18 @@ bool Analysis::update_onset(double t, const double* x, const double* y, double i
   if (!onset_ || t - last_onset_check_ < onset_check_every_) return false;
   last_onset_check_ = t;
   std::size_t before = onset_->movers().size();
-  onset_->update(t, x, y, inlet_velocity);
+  for (std::size_t k = 0; k < cand_.size(); ++k) {
+    cx_[k] = x[cand_[k]];
+    cy_[k] = y[cand_[k]];
+  }
+  onset_->update(t, cx_.data(), cy_.data(), inlet_velocity);
   return before == 0 && !onset_->movers().empty();
 }
 
 std::vector<std::size_t> Analysis::mover_ids() const {
   std::vector<std::size_t> v;
   if (onset_)
-    for (auto& m : onset_->movers()) v.push_back(m.id);
+    for (auto& m : onset_->movers()) v.push_back(cand_[m.id]);
   return v;
 }
 
@@ -323,6 +341,8 @@ io::Json Analysis::results(const FluidFields* f, const std::vector<double>* ffx,
   if (onset_) {
     io::Json& o = r["onset"];
     o["threshold_fraction_of_diameter"] = s_.onset.threshold;
+    o["candidates"] = s_.onset.candidates;
+    o["candidate_count"] = cand_.size();
     o["reference_settled"] = s_.grains.settle_time > 0 ? "positions after grains.settle_time of buoyant settling"
                                                        : "initial positions (settled bed file)";
     const auto& mv = onset_->movers();
@@ -331,7 +351,7 @@ io::Json Analysis::results(const FluidFields* f, const std::vector<double>* ffx,
     io::Json list = io::Json::array();
     for (auto& m : mv) {
       io::Json e = io::Json::object();
-      e["id"] = m.id;
+      e["id"] = cand_[m.id];
       e["time_s"] = m.t;
       e["x_m"] = m.settled_x;
       e["y_m"] = m.settled_y;
@@ -342,7 +362,7 @@ io::Json Analysis::results(const FluidFields* f, const std::vector<double>* ffx,
     }
     o["first_movers"] = list;
     if (!mv.empty()) {
-      scalars_.push_back({"onset.grain_id", double(mv[0].id)});
+      scalars_.push_back({"onset.grain_id", double(cand_[mv[0].id])});
       scalars_.push_back({"onset.time_s", mv[0].t});
       scalars_.push_back({"onset.x_m", mv[0].settled_x});
       scalars_.push_back({"onset.x_over_H", mv[0].x_over_H});

@@ -77,6 +77,8 @@ class Analysis {
   std::vector<double> sx_, sy_, sr_;  // grains (settled)
   std::vector<std::size_t> prominent_fixed_, prominent_grains_;
   std::vector<std::size_t> surface_ids_;
+  std::vector<std::size_t> cand_;     // grains watched for first motion
+  std::vector<double> cx_, cy_;       // their current positions (gathered per check)
   std::vector<double> surface_x_, surface_top_;
   std::unique_ptr<probe::FirstMotionDetector> onset_;
   double onset_check_every_ = 0, last_onset_check_ = -1;

@@ -247,6 +247,18 @@ Simulation::Simulation(scene::SceneSpec spec) : spec_(std::move(spec)), impl_(st
   const auto& s = spec_;
   const bool fluid = s.has(Effect::Fluid), grains = s.has(Effect::Grains);
 
+  if (s.has(Effect::Fluid)) {
+    // The lattice has a whole number of cells: the domain the DEM walls, the analysis and the
+    // frames use is snapped to it, so the grains' walls and the lattice walls coincide.
+    const double lx = std::lround(s.lx / s.dx) * s.dx, ly = std::lround(s.ly / s.dx) * s.dx;
+    if (std::abs(lx - s.lx) > 1e-9 * s.lx || std::abs(ly - s.ly) > 1e-9 * s.ly) {
+      char b[200];
+      std::snprintf(b, sizeof b, "domain snapped to whole cells: %.6g x %.6g m (was %.6g x %.6g m)", lx, ly, s.lx, s.ly);
+      impl_->warnings.push_back(b);
+      spec_.lx = lx;
+      spec_.ly = ly;
+    }
+  }
   DiskSet moving;
   if (s.has(Effect::Obstacles)) I.fixed = load_fixed_disks(s);
   if (grains) moving = load_grains(s);
