@@ -410,6 +410,17 @@ int run_main(const RunOptions& o) {
   io::write_file_atomic(out + "/results.tsv", tsv);
   if (code != kUnstable) {
     if (!spec.output.frames.empty()) frames.write(*sim, out, "final_");
+    if (spec.analysis.kind == "impinging_jet" && spec.has(scene::Effect::Fluid)) {
+      // paper Fig. 6: the velocity field with arrows whose size follows the speed
+      if (!frames.r) frames.r = std::make_unique<render::FrameRenderer>(spec.output.frame_width, spec.output.frame_height);
+      render::FrameStyle st;
+      st.field = "speed";
+      auto rg = frames.physical_range(spec, "speed", *sim);
+      st.lo = rg.lo;
+      st.hi = rg.hi;
+      st.arrows = true;
+      render::write_png(out + "/plots/velocity_field_arrows.png", frames.r->render(sim->view(), st), 1);
+    }
     try {
       write_run_plots(out, *sim, frames.seconds);
     } catch (const std::exception& e) {

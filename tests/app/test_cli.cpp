@@ -1,6 +1,7 @@
 // The jeterosion command line end to end: exit codes, refusals that write nothing, the free-jet
 // reduced validation, the fixed-bed reduced run, summary.json, and re-rendering from snapshots.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -19,7 +20,11 @@ const std::string kBin = JE_BINARY;
 const std::string kScenes = std::string(JE_SOURCE_DIR) + "/assets/scenes/";
 
 int run(const std::string& args, std::string* err = nullptr) {
-  std::string log = (fs::temp_directory_path() / "je_cli_test.log").string();
+  // one log per call: ctest runs these test cases in parallel processes
+  static int calls = 0;
+  std::string log = (fs::temp_directory_path() /
+                     ("je_cli_" + std::to_string(::getpid()) + "_" + std::to_string(calls++) + ".log"))
+                        .string();
   int rc = std::system((kBin + " " + args + " > " + log + " 2>&1").c_str());
   if (err) {
     std::ifstream f(log);
@@ -31,7 +36,7 @@ int run(const std::string& args, std::string* err = nullptr) {
 }
 
 std::string tmpdir(const std::string& name) {
-  auto p = fs::temp_directory_path() / ("je_cli_" + name);
+  auto p = fs::temp_directory_path() / ("je_cli_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   return p.string();
 }
@@ -45,7 +50,7 @@ std::map<std::string, double> read_tsv(const std::string& path) {
 }
 }  // namespace
 
-TEST_CASE("--version and --help", "[integration]") {
+TEST_CASE("version and help flags print and exit 0", "[integration]") {
   std::string out;
   CHECK(run("--version", &out) == 0);
   CHECK(out.find("jeterosion") != std::string::npos);
