@@ -54,6 +54,10 @@ void DomainBoundary<T>::build(int nx, int ny, const SideSpec& sides,
   kappa_ = sides.outlet_pressure_relaxation;
   if (!(kappa_ >= 0.0 && kappa_ <= 1.0))
     throw InputError("", "fluid.outlet_pressure_relaxation", "must lie in [0, 1]");
+  beta_in_ = sides.outlet_backflow_anchor;
+  beta_out_ = sides.outlet_outflow_anchor;
+  if (!(beta_in_ >= 0.0 && beta_out_ >= 0.0) || !std::isfinite(beta_in_) || !std::isfinite(beta_out_))
+    throw InputError("", "fluid.outlet_backflow_anchor", "outlet anchors must be finite and >= 0");
   walls_.clear();
   inlets_.clear();
   outlets_.clear();
@@ -118,40 +122,28 @@ void DomainBoundary<T>::build(int nx, int ny, const SideSpec& sides,
           inlets_.push_back(
               {from, to, std::uint8_t(q), std::uint16_t(inlet), T(-6.0 * kW[q] * cu)});
         }
-        if (kind == LinkKind::Outlet && flags) {
-          // The convective outlet extrapolates from the two cells inside along the normal; where
-          // one of them is solid (a bed or obstacle reaching the open side), there is no fluid to
-          // extrapolate from, so that link closes as a half-way bounce-back wall instead.
+        if (kind == LinkKind::Outlet) {
+          // Inner cell: the halo target moved back along the normal of the side used (for a
+          // diagonal link it is a neighbour of x_f along the side). If it is solid (a disk cut
+          // by the open side) or outside the domain (the corner link where two open sides
+          // meet), there is no fluid to take the state from: the link closes as a half-way
+          // bounce-back wall. Across a periodic side the inner cell is the wrapped halo cell
+          // (filled by wrap_periodic first), fluid or not as its image.
           const int ix = tx - kNormalX[side_used], iy = ty - kNormalY[side_used];
-          const int jx = ix - kNormalX[side_used], jy = iy - kNormalY[side_used];
-          auto solid = [&](int cx, int cy) {
-            return cx < 0 || cx >= nx || cy < 0 || cy >= ny || flags[id(cx, cy)] != kFluid;
-          };
-          // Pores of a bed cut by the open side are closed too (solid within one cell of the
-          // inner cells): a convective outlet inside a pore throat is unstable (measured: the
-          // fixed-bed scene blew up at the outlet within 1,400 steps), and the paper's open sides
-          // are meant for the flow above the bed.
-          bool near_solid = false;
-          for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx)
-              near_solid = near_solid || (ix + dx >= 0 && ix + dx < nx && iy + dy >= 0 && iy + dy < ny &&
-                                          flags[id(ix + dx, iy + dy)] != kFluid);
-          if (near_solid || solid(ix, iy) || solid(jx, jy)) {
+          int wx = ix, wy = iy;
+          if (periodic_x_) wx = (wx + nx) % nx;
+          if (periodic_y_) wy = (wy + ny) % ny;
+          const bool outside = wx < 0 || wx >= nx || wy < 0 || wy >= ny;
+          if (outside || (flags && flags[id(wx, wy)] != kFluid)) {
             walls_.push_back({from, to, std::uint8_t(q), T(0)});
             continue;
           }
-        }
-        if (kind == LinkKind::Outlet) {
-          const int ix = tx - kNormalX[side_used], iy = ty - kNormalY[side_used];
-          outlets_.push_back({to, id(ix, iy),
-                              id(ix - kNormalX[side_used], iy - kNormalY[side_used]),
-                              std::uint8_t(kOpp[q]),
+          outlets_.push_back({to, id(ix, iy), std::uint8_t(kOpp[q]),
                               std::int8_t(kNormalX[side_used]), std::int8_t(kNormalY[side_used])});
         }
       }
     }
   outlet_prev_.assign(outlets_.size(), T(0));
-  outlet_grad_.assign(outlets_.size(), T(0));
 }
 
 template <class T>
@@ -164,21 +156,14 @@ void DomainBoundary<T>::apply(Lattice<T>& lat, std::span<const double> u_peak) {
   for (const Link& l : walls_) src[kOpp[l.q]][l.to] = src[l.q][l.from] + l.coef;
   for (const InletLink& l : inlets_)
     src[kOpp[l.q]][l.to] = src[l.q][l.from] + l.coef * T(u_peak[l.inlet]);
+  // Outlets (see the header): convective value, blended with f^eq(rho0, u_inner) by a weight
+  // that grows with |u_n| (strongly for entering fluid). A convex combination of bounded
+  // values, so nothing is extrapolated and nothing is amplified.
   const double cs = std::sqrt(kCs2);
   for (std::size_t k = 0; k < outlets_.size(); ++k) {
     const OutletLink& l = outlets_[k];
-    // Inner value extrapolated with a low-pass filtered gradient G (time constant 1/alpha =
-    // 100 steps): a steady gradient (Poiseuille pressure gradient) passes the outlet, while
-    // for a passing pulse the time integral of the gradient vanishes, so G stays ~0 and the
-    // outlet acts as the plain convective copy (which absorbs acoustic pulses).
-    constexpr double kAlpha = 0.01;
-    const T f1 = src[l.q_slot][l.inner], f2 = src[l.q_slot][l.inner2];
-    if (!outlet_started_) {
-      outlet_grad_[k] = T(0);
-      outlet_prev_[k] = f1;  // start from zero gradient
-    }
-    outlet_grad_[k] += T(kAlpha) * ((f1 - f2) - outlet_grad_[k]);
-    const T f_in = f1 + outlet_grad_[k];
+    const int qs = l.q_slot;
+    const double f1 = src[qs][l.inner];
     double rho = 0, jx = 0, jy = 0;
     for (int q = 0; q < kQ; ++q) {
       const double f = src[q][l.inner];
@@ -187,13 +172,16 @@ void DomainBoundary<T>::apply(Lattice<T>& lat, std::span<const double> u_peak) {
       jy += kCy[q] * f;
     }
     const double ux = jx / rho, uy = jy / rho;
-    const double lambda = std::max(0.0, ux * l.nx + uy * l.ny + cs);
-    const double cbc = (double(outlet_prev_[k]) + lambda * double(f_in)) / (1.0 + lambda);
-    const int qs = l.q_slot;
+    const double un = ux * l.nx + uy * l.ny, ma = un / cs;
+    const double prev = outlet_started_ ? double(outlet_prev_[k]) : f1;
+    const double lambda = std::max(0.0, un + cs);
+    const double cbc = (prev + lambda * f1) / (1.0 + lambda);
     const double cu = kCx[qs] * ux + kCy[qs] * uy;
     const double feq0 = kW[qs] * (1.0 + 3.0 * cu + 4.5 * cu * cu - 1.5 * (ux * ux + uy * uy));
-    const T v = T((1.0 - kappa_) * cbc + kappa_ * feq0);
-    src[l.q_slot][l.to] = v;
+    const double kap =
+        std::min(1.0, kappa_ + (ma < 0.0 ? -beta_in_ * ma : beta_out_ * ma));
+    const T v = T((1.0 - kap) * cbc + kap * feq0);
+    src[qs][l.to] = v;
     outlet_prev_[k] = v;
   }
   outlet_started_ = true;
@@ -202,8 +190,7 @@ void DomainBoundary<T>::apply(Lattice<T>& lat, std::span<const double> u_peak) {
 template <class T>
 std::size_t DomainBoundary<T>::bytes_allocated() const {
   return walls_.capacity() * sizeof(Link) + inlets_.capacity() * sizeof(InletLink) +
-         outlets_.capacity() * sizeof(OutletLink) +
-         (outlet_prev_.capacity() + outlet_grad_.capacity()) * sizeof(T);
+         outlets_.capacity() * sizeof(OutletLink) + outlet_prev_.capacity() * sizeof(T);
 }
 
 template <class T>

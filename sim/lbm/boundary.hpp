@@ -16,21 +16,44 @@
 //    exactly. The caller passes the current peak velocity per inlet (ramps are its business).
 //  * Outlet: convective (Orlanski/Sommerfeld-type) condition on the populations, Lou, Guo & Shi
 //    2013 (PRE 87:063301, "CBC"; Yang 2013), d f/dt + U d f/dn = 0, discretised implicitly:
-//        f_halo^new = (f_halo^old + lambda f_int^new) / (1 + lambda),
-//    f_int the post-collision value of the cell next to the halo cell along the inner normal.
-//    We take lambda = max(0, u_n + c_s) (local outward normal velocity plus the sound speed):
-//    outgoing acoustic waves then leave at their own speed, which is what keeps a pressure
-//    pulse from reflecting (a fixed-pressure outlet reflects it with coefficient -1, plain
-//    zero-gradient copying partially). Entrainment / backflow (u_n < 0) stays stable: lambda
-//    stays >= c_s - |u| > 0 for Ma < 1 and the update is an average of bounded values.
-//    A purely convective outlet has no pressure reference: in steady state it is a
-//    zero-gradient outlet, which imposes d rho/dn = 0 and so cannot carry the Poiseuille
-//    pressure gradient of a channel; with a velocity inlet mass then accumulates forever
-//    (measured: outflow 76 % of inflow). So the result is blended with the equilibrium at
-//    rho0 and the inner velocity, f = (1 - kappa) f_cbc + kappa f^eq(rho0, u_inner): a
-//    partially non-reflecting outlet in the spirit of Poinsot & Lele 1992 (J. Comput. Phys.
-//    101:104), whose relaxation pins the mean pressure while reflecting only O(kappa) of an
-//    acoustic wave. Keeps one T per link of state (the previous halo value).
+//        f_cbc^new = (f_halo^old + lambda f_int^new) / (1 + lambda),
+//    f_int the post-collision value of the inner cell (the fluid cell next to the halo cell
+//    along the inner normal). lambda = max(0, u_n + c_s) (local outward normal velocity plus
+//    the sound speed): an outgoing plane acoustic wave then leaves at its own speed (a
+//    fixed-pressure outlet reflects it with coefficient -1; plain zero-gradient copying of the
+//    incoming populations, d f/dn = 0, reflects +(sqrt 3 - 1)/(sqrt 3 + 1) = +0.27).
+//    The result is blended with the equilibrium at rho0 and the inner velocity,
+//        f_halo = (1 - k) f_cbc + k f^eq(rho0, u_inner),
+//        k = min(1, kappa + beta_in max(0, -Ma_n) + beta_out max(0, Ma_n)),  Ma_n = u_n / c_s,
+//    a partially non-reflecting outlet in the spirit of Poinsot & Lele 1992 (J. Comput. Phys.
+//    101:104): the relaxation pins the pressure level, which a purely convective outlet leaves
+//    floating (in steady state it is zero-gradient, d rho/dn = 0, and cannot carry a pressure
+//    gradient: the level rises until the anchor balances the flux deficit, ~ grad(rho)/k).
+//    kappa (SideSpec, default 0.005) acts on fluid at rest, so acoustic pulses still leave
+//    (tests: residual ~3.5 % of the pulse); where fluid ENTERS (entrainment, backflow) k -> 1
+//    within |Ma_n| = 1/beta_in (default 30, i.e. |u_n| ~ 0.02 lattice): a pressure inlet from
+//    the ambient reservoir at rho0 with the velocity the interior gives it; where it leaves,
+//    k grows with Ma_n (beta_out = 1): the pressure of an outflowing jet or channel is held
+//    near rho0 at the rate the fluid crosses the boundary cell.
+//    Stability: every halo value is a convex combination of the previous halo value, the
+//    inner post-collision population and f^eq(rho0, u_inner) (k, lambda >= 0), so the outlet
+//    cannot amplify anything, whatever the flow does at it (backflow, stagnant pores of a
+//    granular bed cut by the side, separation).
+//    History (why no extrapolation): an earlier version extrapolated the inner value with a
+//    low-pass filtered normal gradient, f_int + G, G ~ f_int - f_int2, so that a steady
+//    gradient passed the outlet. Extrapolating INCOMING populations from inside is a downwind
+//    extrapolation (with pure streaming: g_{n+1} = 2 g_{n-1} - g_{n-2}, root -1.618): the
+//    halo injects mass in proportion to the inner gradient, which the injected mass feeds.
+//    Where nothing carries it away (the pores of a fixed bed at an open side, stagnant or
+//    recirculating cells at the bed surface) the edge density grew e-fold every ~100-200
+//    steps and the jet_fixed_bed scene blew up at the outlets (1,400-4,600 steps); in the
+//    free jet the same loop gave a slow mass oscillation (outflow/inflow -3 % .. +4 %, period
+//    ~20,000 steps).
+//    Links: an outlet link whose inner cell is solid (a diagonal link behind a disk cut by the
+//    side) or outside the domain (the corner link of two open sides) is a half-way bounce-back
+//    wall; across a periodic side the inner cell is the wrapped image. Pores of a bed cut by
+//    an open side stay open (they are stable now; closing them made the bed's side a wall).
+//    State: one T per link (the previous halo value).
 //  * Periodic: wrap_periodic() (collision.hpp) is called by apply() first; links of the other
 //    kinds then overwrite the halo slots they own.
 //  * Corners / segment ends: a link whose target lies outside two sides (a halo corner) takes
@@ -55,10 +78,14 @@ struct SideSpec {
   // Tangential velocity of each wall side (lattice units; +x for bottom/top, +y for
   // left/right), indexed like InletSpec::side. Couette flow, lid-driven cavity.
   double wall_tangential_velocity[4] = {0, 0, 0, 0};
-  // Outlet pressure anchoring kappa in [0, 1]: blend of the convective value with
-  // f^eq(rho0, u_inner) (see the outlet notes above). 0 = purely convective (mass level
-  // drifts), 1 = fixed-pressure outlet (reflects acoustic waves fully).
-  double outlet_pressure_relaxation = 0.001;
+  // Outlet pressure anchoring in [0, 1] for fluid at rest: blend of the convective value with
+  // f^eq(rho0, u_inner) (see the outlet notes above). 0 = purely convective (level floats),
+  // 1 = fixed-pressure outlet (reflects acoustic waves fully).
+  double outlet_pressure_relaxation = 0.005;
+  // Growth of the anchoring with the normal Mach number of the inner cell, for entering
+  // (backflow, entrainment) and leaving fluid: k = kappa + beta * |u_n| / c_s, capped at 1.
+  double outlet_backflow_anchor = 30.0;
+  double outlet_outflow_anchor = 1.0;
 };
 
 enum class Profile { Poiseuille, Uniform };
@@ -98,19 +125,18 @@ class DomainBoundary {
     T coef;
   };
   struct OutletLink {    // convective outflow into slot (opp(q), to) from cell `inner`
-    std::uint32_t to, inner, inner2;  // halo slot, 1 and 2 cells inward along the normal
+    std::uint32_t to, inner;  // halo slot, inner cell (1 cell inward along the normal)
     std::uint8_t q_slot;
     std::int8_t nx, ny;  // outward normal
   };
   int nx_ = 0, ny_ = 0;
   bool periodic_x_ = false, periodic_y_ = false, outlet_started_ = false;
-  double kappa_ = 0.05;
+  double kappa_ = 0.005, beta_in_ = 30.0, beta_out_ = 1.0;
   std::size_t n_inlets_ = 0;
   std::vector<Link> walls_;
   std::vector<InletLink> inlets_;
   std::vector<OutletLink> outlets_;
-  std::vector<T> outlet_prev_;
-  std::vector<T> outlet_grad_;  // low-pass filtered inner gradient per outlet link
+  std::vector<T> outlet_prev_;  // previous halo value per outlet link
 };
 
 // Half-way bounce-back around cells flagged kSolid inside [0,nx)x[0,ny) (fixed staircase

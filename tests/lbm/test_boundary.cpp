@@ -120,10 +120,11 @@ TEST_CASE("Inlet-driven Poiseuille: second order, inflow = outflow", "[validatio
   // moving-wall bounce-back), convective outlet on the right, walls top/bottom, BGK tau 0.9.
   // References: analytic parabola u = U 4s(1-s) (fully developed, mid-channel column) and
   // mass conservation. Diffusive scaling U = 0.01 * 8/N, N = 8, 16, 32 (64 costs > 5 s).
-  // Measured: L2 2.3e-2, 5.6e-3, 1.4e-3 (order 2.0); the outlet's filtered gradient needs
-  // ~1000 steps to settle, hence the +4000 steps.
-  // The profile compared is the mass flux rho u_x = rho0 U 4s(1-s): the outlet does not pin
-  // the density level, the flux is fixed by the inlet. Tolerances: order in [1.7, 2.4];
+  // Measured: L2 1.4e-2, 3.7e-3, 9.3e-4 (order 1.96); +4000 steps for the outlet's pressure
+  // anchor to settle. The profile compared is the mass flux rho u_x = rho0 U 4s(1-s): the
+  // zero-gradient part of the outlet does not carry the Poiseuille pressure gradient, so the
+  // level sits above rho0 by ~grad(rho)/k (measured at the outlet: 1.1 %, 0.21 %, 0.04 % for
+  // N = 8, 16, 32); the flux is fixed by the inlet. Tolerances: order in [1.7, 2.4];
   // column fluxes at x = 1 and x = 3N-2 equal to 0.1 %, and equal to the inflow the links
   // impose, sum_j U_j minus U_j/6 at the two corner cells (their diagonal link is a wall
   // link, Wall > Inlet), to 0.1 %.
@@ -191,8 +192,8 @@ TEST_CASE("Outlets tolerate backflow: force-driven channel between two outlets",
   SideSpec s;
   s.left = s.right = SideKind::Outlet;
   // Two opposed outlets: only the pressure anchoring fixes the pressure difference between
-  // them (the filtered-gradient outlets accept any uniform gradient), so kappa sets how fast
-  // the adverse gradient of the start-up decays; 0.01 here (default 0.001 takes ~10x longer).
+  // them, so it sets how fast the adverse gradient of the start-up decays; kappa 0.01 here
+  // (the left outlet, where fluid enters, is anchored more strongly by the backflow term).
   s.outlet_pressure_relaxation = 0.01;
   Run<double> r(L, n, p, s);
   init_equilibrium(r.lat, 1.0, 0.0, 0.0);
@@ -212,7 +213,7 @@ TEST_CASE("Outlets tolerate backflow: force-driven channel between two outlets",
   INFO("flux in " << f0 << " out " << f1 << ", L2 " << std::sqrt(num / den));
   CHECK(f0 > 0);
   CHECK(std::abs(f1 / f0 - 1) < 1e-3);
-  CHECK(std::sqrt(num / den) < 0.05);  // measured 3.4 %: remaining start-up gradient
+  CHECK(std::sqrt(num / den) < 0.05);  // measured 1.8 %: remaining start-up gradient
 }
 
 TEST_CASE("Outlet lets a pressure pulse leave with small reflection", "[validation]") {
@@ -221,8 +222,10 @@ TEST_CASE("Outlet lets a pressure pulse leave with small reflection", "[validati
   // pulses of A/2 moving at c_s that leave after ~ (120 + 4 sigma)/c_s = 250 steps.
   // Reference: a fixed-pressure outlet reflects the pulse with coefficient -1 (residual A/2).
   // Bound: residual max |rho - 1| at t = 330 below 8 % of A/2 (reflected wave fronts still
-  // inside the box at that time; measured 3.2 %, plain convective copy 0.4 %, the filtered
-  // gradient costs the rest), and at least 70 % of the excess mass has left (measured 88 %).
+  // inside the box at that time; measured 3.7 % with the default anchor kappa = 0.005, 0.4 %
+  // with kappa = 0; plain zero-gradient copying 18 %), and at least 70 % of the excess mass
+  // has left (measured: the anchor over-drains it, excess -17 %). The corner links crossing
+  // the periodic sides must stay outlet links (closing them as walls gave 38 % and 98 %).
   CollisionParams p;
   p.model = Collision::Mrt;
   p.tau = 0.8;
@@ -279,6 +282,78 @@ TEST_CASE("Impinging jet from a nozzle in the top wall runs stably with entrainm
   const double out = mass_flux_column(r.lat, p, 118) - mass_flux_column(r.lat, p, 1);
   INFO("inflow " << inflow << " net outflow " << out);
   CHECK(std::abs(out / inflow - 1) < 0.02);
+}
+
+TEST_CASE("Fixed obstacle rows cut by both outlets: jet cross flow stays finite and balanced",
+          "[validation]") {
+  // The jet_fixed_bed situation in small: nozzle [50, 70) in the closed top wall of a 120 x 60
+  // box, bottom wall, outlets left and right, and three staggered rows of fixed disks (r = 3,
+  // staircase, half-way bounce-back) on the bottom that span the whole width, so disks and
+  // pores are cut by both open sides. The wall jets run along the obstacle surface into the
+  // outlets, entrainment enters above them, the pores at the sides are nearly stagnant.
+  // MRT tau 0.53 (the scene's 0.533), peak 0.06 ramped over 500 steps, 8000 steps.
+  // Reference: mass conservation and the ambient pressure rho0 = 1.
+  // Regression: the former outlet (inner value extrapolated with a filtered normal gradient)
+  // pumped mass in here: mean rho - 1 = 0.08 at 2000 steps, 3.3 at 5000, Mach > 0.3.
+  // Measured now: max Ma 0.106, mean rho - 1 = 3.5e-4, mass drift over the last 2000 steps
+  // 0.07 % of the inflow, time-averaged net column outflow = inflow to 0.07 %.
+  // Pass: finite, max Mach < 0.2, |mean rho - 1| < 2e-3, mass change over the last 2000 steps
+  // below 1 % of the mass injected meanwhile, averaged net outflow through x = 0 and x = 119
+  // equal to the inflow to 1 %.
+  CollisionParams p;
+  p.model = Collision::Mrt;
+  p.tau = 0.53;
+  const int nx = 120, ny = 60, steps = 8000, window = 2000;
+  SideSpec s;
+  s.left = s.right = SideKind::Outlet;
+  const std::vector<InletSpec> nozzle{InletSpec{3, 50.0, 70.0, Profile::Poiseuille}};
+  Run<double> r(nx, ny, p, s, nozzle);
+  const double R = 3, pitch = 2 * R + 1.5;
+  mark_solid(r.lat, [&](double x, double y) {
+    for (int row = 0; row < 3; ++row) {
+      const double yc = R + 0.5 + row * (2 * R + 0.8), off = (row % 2) * pitch / 2;
+      for (double xc = -off; xc < nx + pitch; xc += pitch)
+        if ((x - xc) * (x - xc) + (y - yc) * (y - yc) < R * R) return true;
+    }
+    return false;
+  });
+  r.rebuild_solids();
+  r.bc.build(nx, ny, s, nozzle, r.lat.flags());  // links see the obstacles
+  init_equilibrium(r.lat, 1.0, 0.0, 0.0);
+  long fluid_cells = 0;
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x) fluid_cells += r.lat.flags()[r.lat.idx(x, y)] == kFluid;
+  const double U = 0.06;
+  double inflow = 0;
+  for (int x = 50; x < 70; ++x) {
+    const double sn = (x + 0.5 - 50) / 20;
+    inflow += U * 4 * sn * (1 - sn);
+  }
+  double mass_before = 0, out_sum = 0;
+  for (int t = 1; t <= steps; ++t) {
+    r.u_inlet[0] = U * std::min(1.0, t / 500.0);
+    r.step();
+    if (t == steps - window) mass_before = total_mass(r.lat);
+    if (t > steps - window)
+      out_sum += mass_flux_column(r.lat, p, nx - 1) - mass_flux_column(r.lat, p, 0);
+    if (t % 1000 == 0) {
+      const GuardReport g = check(r.lat);
+      INFO("step " << t << ": " << g.diagnosis());
+      REQUIRE(g.ok);
+    }
+  }
+  const GuardReport g = check(r.lat);
+  const double mass = total_mass(r.lat);
+  const double mean_rho = mass / double(fluid_cells) - 1;
+  const double drift = (mass - mass_before) / (window * inflow);
+  const double out = out_sum / window;
+  INFO(g.diagnosis() << "; mean rho - 1 " << mean_rho << ", mass drift " << drift
+                     << " of the inflow, net outflow / inflow - 1 " << out / inflow - 1);
+  REQUIRE(g.finite);
+  CHECK(g.max_mach < 0.2);
+  CHECK(std::abs(mean_rho) < 2e-3);
+  CHECK(std::abs(drift) < 1e-2);
+  CHECK(std::abs(out / inflow - 1) < 1e-2);
 }
 
 TEST_CASE("Wall shear stress from non-equilibrium populations matches Poiseuille",
