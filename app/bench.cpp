@@ -24,20 +24,40 @@ double now_s() {
 }
 
 // MLUPS of a scene's full step plan (all stages) over `seconds`.
-double scene_mlups(const std::string& path, const std::vector<std::string>& sets, double seconds, double* per_step) {
+struct SceneCost {
+  double mlups = 0, ms_per_step = 0;
+  std::vector<std::pair<std::string, double>> stage_ms;  // per LBM step, sub-cycles summed
+};
+
+// Runs a shipped scene's full step plan (no output) for `seconds` after 5 warm-up steps.
+// fluid_only: the same lattice with the obstacles effect and its disks removed (the bulk
+// kernel, boundaries and guard as in the bed run), the reference of the fixed-bed ratio.
+SceneCost scene_cost(const std::string& path, const std::vector<std::string>& sets, double seconds,
+                     bool fluid_only) {
   auto spec = scene::load_scene(path, sets);
+  if (fluid_only) {
+    scene::EffectSet e;
+    e.set(scene::Effect::Fluid);
+    spec.effects = e;
+    spec.obstacles.clear();
+    spec.obstacle_bed.clear();
+  }
   spec.duration = 1e9;
   sim::Simulation s(spec);
   for (int i = 0; i < 5; ++i) s.step();
+  for (auto& st : s.plan().stages()) st.seconds = 0;
   double t0 = now_s();
   std::uint64_t n = 0;
   while (now_s() - t0 < seconds) {
     s.step();
     ++n;
   }
-  double dt = now_s() - t0;
-  if (per_step) *per_step = dt / double(n);
-  return double(n) * double(s.cells()) / dt * 1e-6;
+  const double dt = now_s() - t0;
+  SceneCost c;
+  c.ms_per_step = dt / double(n) * 1e3;
+  c.mlups = double(n) * double(s.cells()) / dt * 1e-6;
+  for (auto& st : s.plan().stages()) c.stage_ms.emplace_back(st.name, st.seconds / double(n) * 1e3);
+  return c;
 }
 }  // namespace
 
@@ -111,33 +131,40 @@ int bench_main(const BenchOptions& o) {
       const char* label;
       const char* file;
       std::vector<std::string> sets;
+      bool fluid_only;
     };
     std::vector<Case> cases = {
-        {"fixed bed (fluid + obstacles)", "jet_fixed_bed.toml", {}},
-        {"same lattice, fluid only", "jet_fixed_bed.toml", {"scene.effects=[\"fluid\"]"}},
-        {"erosion onset (coupled, moving grains)", "erosion_onset.toml", {}},
+        {"fixed bed (fluid + obstacles)", "jet_fixed_bed.toml", {}, false},
+        {"same lattice, fluid only", "jet_fixed_bed.toml", {}, true},
+        {"erosion onset (coupled, moving grains)", "erosion_onset.toml", {}, false},
     };
     if (o.quick)
-      for (auto& c : cases) c.file = c.file == std::string("erosion_onset.toml") ? "erosion_onset.toml" : "jet_fixed_bed_ci.toml";
+      for (auto& c : cases)
+        if (c.file != std::string("erosion_onset.toml")) c.file = "jet_fixed_bed_ci.toml";
     double base = 0, bed = 0;
     for (auto& c : cases) {
-      double per = 0;
-      double ml = 0;
+      SceneCost sc;
       try {
-        ml = scene_mlups(dir + c.file, c.sets, secs * 2, &per);
+        sc = scene_cost(dir + c.file, c.sets, secs * 2, c.fluid_only);
       } catch (const std::exception& e) {
         std::printf("  %-42s skipped: %s\n", c.label, e.what());
         continue;
       }
-      std::printf("  %-42s %8.1f MLUPS  %8.3f ms/step\n", c.label, ml, per * 1e3);
+      std::printf("  %-42s %8.1f MLUPS  %8.3f ms/step\n", c.label, sc.mlups, sc.ms_per_step);
       io::Json r = io::Json::object();
       r["case"] = c.label;
       r["scene"] = c.file;
-      r["mlups"] = ml;
-      r["ms_per_step"] = per * 1e3;
+      r["mlups"] = sc.mlups;
+      r["ms_per_step"] = sc.ms_per_step;
+      io::Json st = io::Json::object();
+      for (auto& [name, ms] : sc.stage_ms) {
+        std::printf("      %-30s %8.3f ms/step\n", name.c_str(), ms);
+        st[name] = ms;
+      }
+      r["stage_ms_per_step"] = st;
       rows.push_back(r);
-      if (std::string(c.label).rfind("fixed bed", 0) == 0) bed = ml;
-      if (std::string(c.label).rfind("same lattice", 0) == 0) base = ml;
+      if (std::string(c.label).rfind("fixed bed", 0) == 0) bed = sc.mlups;
+      if (std::string(c.label).rfind("same lattice", 0) == 0) base = sc.mlups;
     }
     if (base > 0 && bed > 0) {
       std::printf("  fixed-bed / fluid-only MLUPS ratio: %.2f (target >= 0.75)\n", bed / base);

@@ -460,7 +460,7 @@ SceneSpec build_spec(const toml::table& root, const Ctx& c) {
   if (gr.present() || s.has(Effect::Obstacles)) {
     gr.allow({"mean_diameter", "polydispersity", "bed_height", "density", "bed", "kn", "ks", "kt", "eta_n",
               "restitution", "friction", "rolling_friction", "rolling_viscosity", "hydraulic_radius_factor",
-              "dt_safety", "settle_time"});
+              "dt_safety", "settle_time", "contain_at_outlets"});
     g.mean_diameter = gr.number("mean_diameter", 0.0, 0.0, HUGE_VAL, "m");
     g.polydispersity = gr.number("polydispersity", 1.0, 1.0, 10.0, "");
     g.bed_height = gr.number("bed_height", 0.0, 0.0, HUGE_VAL, "m");
@@ -485,6 +485,7 @@ SceneSpec build_spec(const toml::table& root, const Ctx& c) {
     g.hydraulic_radius_factor = gr.number("hydraulic_radius_factor", 0.8, 0.0, 1.0, "", true);
     g.dt_safety = gr.number("dt_safety", 50, 5, 1e4, "steps per contact");
     g.settle_time = gr.number("settle_time", 0.0, 0.0, HUGE_VAL, "s");
+    g.contain_at_outlets = gr.boolean("contain_at_outlets", true);
     if (g.mean_diameter > 0 && g.bed_height <= 0 && g.bed_file.empty())
       gr.fail("bed_height", "a generated bed needs 'grains.bed_height' (m)");
   }

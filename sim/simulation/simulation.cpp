@@ -10,6 +10,7 @@
 
 #include "sim/coupling/body_force.hpp"
 #include "sim/coupling/coupled_step.hpp"
+#include "sim/coupling/static_fill.hpp"
 #include "sim/coupling/geometry.hpp"
 #include "sim/dem/dem_solver.hpp"
 #include "sim/dem/time_step.hpp"
@@ -31,6 +32,7 @@ struct FluidBase {
   virtual ~FluidBase() = default;
   virtual void boundary_static(double t) = 0;
   virtual void fixed_links() = 0;
+  virtual void update_fixed_forces() = 0;
   virtual void grain_links(dem::Disks& d) = 0;
   virtual void stream_collide() = 0;
   virtual void update_solid_map(const dem::Disks& d) = 0;
@@ -61,7 +63,8 @@ struct FluidPart final : FluidBase {
   LatticeScale scale;
   // coupling (allocated only with obstacles / coupling)
   std::unique_ptr<coupling::CoupledStepper<T>> stepper;
-  std::unique_ptr<coupling::LinkSet> fixed_set;  // only with obstacles
+  std::unique_ptr<coupling::LinkSet> fixed_set;  // only with obstacles, while building
+  std::unique_ptr<coupling::StaticFill<T>> fixed_fill;  // only with obstacles
   coupling::BodyMotion fixed_motion, grain_motion;
   coupling::BodyForces fixed_forces, grain_forces;
   std::unique_ptr<coupling::MovingGrains<T>> grains;
@@ -122,6 +125,12 @@ struct FluidPart final : FluidBase {
       v.r = fixed.rh.data();  // already the hydraulic radius where it applies
       fixed_motion.assign(v, scale, 1.0);
       fixed_set = std::make_unique<coupling::LinkSet>(coupling::build_fixed_disks(grid, lat.flags(), fixed_motion, &warnings));
+      // compiled once into per-direction streams (static_fill.hpp); the links themselves are
+      // not needed after this
+      fixed_fill = std::make_unique<coupling::StaticFill<T>>(
+          *fixed_set, fixed_motion,
+          s.coupling.wall == scene::WallScheme::Simple ? coupling::WallScheme::Simple : coupling::WallScheme::Bouzidi);
+      fixed_set.reset();
       fixed_forces.resize(fixed.size());
       fixed_fx.assign(fixed.size(), 0);
       fixed_fy.assign(fixed.size(), 0);
@@ -153,9 +162,12 @@ struct FluidPart final : FluidBase {
     if (periodic_x || periodic_y) lbm::wrap_periodic(lat, periodic_x, periodic_y);
     boundary.apply(lat, inlet_lu);
   }
-  void fixed_links() override {
-    fixed_forces.zero();
-    stepper->links(lat, *fixed_set, fixed_motion, fixed_forces);
+  void fixed_links() override { fixed_fill->fill(lat); }
+  // Momentum exchange on the fixed disks from the current populations, on request only (series,
+  // results, tests): nothing in the step reads it. Read-only on the lattice.
+  void update_fixed_forces() override {
+    if (!fixed_fill) return;
+    fixed_fill->forces(lat, fixed_forces);
     for (std::size_t i = 0; i < fixed_forces.size(); ++i) {
       fixed_fx[i] = scale.force_si(fixed_forces.fx[i]);
       fixed_fy[i] = scale.force_si(fixed_forces.fy[i]);
@@ -210,7 +222,7 @@ struct FluidPart final : FluidBase {
   std::size_t bytes_lattice() const override { return lat.bytes_allocated(); }
   std::size_t bytes_boundary() const override { return boundary.bytes_allocated(); }
   std::size_t bytes_coupling() const override {
-    std::size_t b = (fixed_set ? fixed_set->bytes_allocated() : 0) + fixed_motion.bytes_allocated() + fixed_forces.bytes_allocated() +
+    std::size_t b = (fixed_fill ? fixed_fill->bytes_allocated() : 0) + fixed_motion.bytes_allocated() + fixed_forces.bytes_allocated() +
                     grain_motion.bytes_allocated() + grain_forces.bytes_allocated();
     if (grains) b += grains->bytes_allocated();
     return b;
@@ -299,9 +311,15 @@ Simulation::Simulation(scene::SceneSpec spec) : spec_(std::move(spec)), impl_(st
       cfg.grain.damping_ratio = dem::damping_ratio_for_restitution(ct.restitution);
     }
     cfg.wall = cfg.grain;
-    // DEM walls: the domain sides that are walls (outlets and periodic sides are open).
-    cfg.walls = dem::Walls::box(s.lx, s.ly, s.sides[0] == scene::SideKind::Wall, s.sides[1] == scene::SideKind::Wall,
-                                s.sides[2] == scene::SideKind::Wall, s.sides[3] == scene::SideKind::Wall);
+    // DEM walls: the domain sides that are walls, and the outlets unless grains.contain_at_outlets
+    // is false (the fluid leaves through an open side, the grains are held as by the rig's mould;
+    // without it the bed's edge grains roll out through the side as soon as the run starts).
+    // Periodic sides are open.
+    auto grain_wall = [&](int k) {
+      return s.sides[k] == scene::SideKind::Wall ||
+             (s.sides[k] == scene::SideKind::Outlet && s.grains.contain_at_outlets);
+    };
+    cfg.walls = dem::Walls::box(s.lx, s.ly, grain_wall(0), grain_wall(1), grain_wall(2), grain_wall(3));
     if (s.has(Effect::Gravity) && !s.has(Effect::Coupling)) cfg.gravity = s.gravity;
     I.dem = std::make_unique<dem::DemSolver>(*I.disks, cfg);
     I.dem_dt = pre_.dem_dt;
@@ -543,6 +561,7 @@ void Simulation::sample_series() {
   if (I.fluid) {
     smp.mass = I.fluid->mass();
     if (spec_.has(Effect::Obstacles)) {
+      I.fluid->update_fixed_forces();
       smp.fixed_fx = &I.fluid->fixed_fx;
       smp.fixed_fy = &I.fluid->fixed_fy;
     }
@@ -575,6 +594,7 @@ std::map<std::string, io::CsvTable> Simulation::series() const { return impl_->a
 io::Json Simulation::results() {
   auto& I = *impl_;
   const FluidFields* f = I.fluid ? &compute_fields() : nullptr;
+  if (I.fluid) I.fluid->update_fixed_forces();
   return I.analysis->results(f, I.fluid ? &I.fluid->fixed_fx : nullptr, I.fluid ? &I.fluid->fixed_fy : nullptr,
                              I.disks.get(), time_);
 }
@@ -598,12 +618,14 @@ std::size_t Simulation::grain_count() const { return impl_->disks ? impl_->disks
 std::size_t Simulation::fixed_disk_count() const { return impl_->fixed.size(); }
 double Simulation::fixed_force_x() const {
   double f = 0;
+  if (impl_->fluid) impl_->fluid->update_fixed_forces();
   if (impl_->fluid)
     for (double v : impl_->fluid->fixed_fx) f += v;
   return f;
 }
 double Simulation::fixed_force_y() const {
   double f = 0;
+  if (impl_->fluid) impl_->fluid->update_fixed_forces();
   if (impl_->fluid)
     for (double v : impl_->fluid->fixed_fy) f += v;
   return f;

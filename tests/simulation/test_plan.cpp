@@ -57,3 +57,28 @@ TEST_CASE("summary stages run: a short fluid run conserves mass in a closed box"
   for (int i = 0; i < 500; ++i) s.step();
   CHECK(std::abs(s.total_fluid_mass() - m0) / m0 < 1e-12);
 }
+
+TEST_CASE("outlet sides hold the grains unless grains.contain_at_outlets = false", "[unit]") {
+  // A grain thrown at 1 m/s towards an outlet side (the fluid's open boundary). Reference: the
+  // test rig's mould holds the soil (default), so the grain bounces off the side and stays in
+  // the domain; with contain_at_outlets = false nothing stops it and it leaves (x < 0).
+  auto min_x = [](bool contain) {
+    std::vector<std::string> ov = {"boundary.left=outlet", "scene.duration=0.05"};
+    if (!contain) ov.push_back("grains.contain_at_outlets=false");
+    auto spec = load("grain_pile.toml", ov);
+    spec.grains.list.resize(1);
+    spec.grains.list[0].center = {0.004, 0.025};
+    spec.grains.list[0].velocity = {-1.0, 0.0};
+    sim::Simulation s(spec);
+    double xmin = 1;
+    while (!s.finished()) {
+      s.step();
+      const FrameView v = s.view();
+      for (const auto& d : v.disks) xmin = std::min(xmin, double(d.x) - double(d.r));
+    }
+    return xmin;
+  };
+  // Kelvin-Voigt overlap at impact <= v sqrt(m/kn) = 0.38 mm (R = 1.5 mm): bound R/2
+  CHECK(min_x(true) > -0.75e-3);
+  CHECK(min_x(false) < -0.01);  // gone through the open side
+}
