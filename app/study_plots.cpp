@@ -123,9 +123,14 @@ void write_summary_csv(const std::string& path, const Study& s, const std::vecto
   t.header.push_back(s.metric + " n");
   t.header.push_back(with_unit(s.metric + " mean", s.metric));
   t.header.push_back(with_unit(s.metric + " sd", s.metric));
-  t.header.push_back("onset.x_over_H n");
-  t.header.push_back("onset.x_over_H mean (-)");
-  t.header.push_back("onset.x_over_H sd (-)");
+  // the first mover's location as well, unless it is the metric already (n: cases with a value;
+  // ok - n cases did not move within the run)
+  const bool xh_too = s.metric != "onset.x_over_H";
+  if (xh_too) {
+    t.header.push_back("onset.x_over_H n");
+    t.header.push_back("onset.x_over_H mean (-)");
+    t.header.push_back("onset.x_over_H sd (-)");
+  }
   for (auto& g : groups) {
     std::vector<std::string> r = g.values;
     r.push_back(std::to_string(g.cases));
@@ -133,9 +138,11 @@ void write_summary_csv(const std::string& path, const Study& s, const std::vecto
     r.push_back(std::to_string(g.metric.n));
     r.push_back(fmt(g.metric.mean));
     r.push_back(fmt(g.metric.sd));
-    r.push_back(std::to_string(g.x_over_h.n));
-    r.push_back(fmt(g.x_over_h.mean));
-    r.push_back(fmt(g.x_over_h.sd));
+    if (xh_too) {
+      r.push_back(std::to_string(g.x_over_h.n));
+      r.push_back(fmt(g.x_over_h.mean));
+      r.push_back(fmt(g.x_over_h.sd));
+    }
     t.rows.push_back(std::move(r));
   }
   write_csv_atomic(path, t);

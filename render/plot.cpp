@@ -252,7 +252,8 @@ void draw_panel(ImDrawList* dl, const Plot& p, const PanelGeometry& g, float scr
   dl->PopClipRect();
   dl->AddRect(ImVec2(amin.x - 0.5f, amin.y - 0.5f), ImVec2(amax.x + 0.5f, amax.y + 0.5f), kInk, 0, 0, 1.0f);
 
-  // ---- legend, top-right inside the box ----
+  // ---- legend: inside the box, in the corner that covers the fewest data points (points
+  // and error-bar ends; ties: top-right, top-left, bottom-right, bottom-left) ----
   std::vector<const PlotSeries*> named;
   for (const PlotSeries& s : p.series) if (!s.name.empty()) named.push_back(&s);
   if (p.legend && !named.empty()) {
@@ -260,7 +261,31 @@ void draw_panel(ImDrawList* dl, const Plot& p, const PanelGeometry& g, float scr
     for (auto* s : named) tw = std::max(tw, text_size(font, s->name).x);
     const float row = font->FontSize + 5, sample = 30, pad = 7;
     const float bw = pad + sample + 6 + tw + pad, bh = pad + row * named.size() + pad - 5;
-    const ImVec2 b0(a.x + a.w - bw - 8, a.y + 8);
+    const ImVec2 corners[4] = {ImVec2(a.x + a.w - bw - 8, a.y + 8), ImVec2(a.x + 8, a.y + 8),
+                               ImVec2(a.x + a.w - bw - 8, a.y + a.h - bh - 8),
+                               ImVec2(a.x + 8, a.y + a.h - bh - 8)};
+    int covered[4] = {0, 0, 0, 0};
+    auto count_at = [&](float px, float py) {
+      for (int k = 0; k < 4; ++k)
+        if (px >= corners[k].x - 4 && px <= corners[k].x + bw + 4 && py >= corners[k].y - 4 &&
+            py <= corners[k].y + bh + 4)
+          ++covered[k];
+    };
+    for (const PlotSeries& s : p.series)
+      for (std::size_t k = 0; k < s.x.size() && k < s.y.size(); ++k) {
+        const double x = s.x[k], y = s.y[k];
+        if (!std::isfinite(x) || !std::isfinite(y) || (g.logx && x <= 0) || (g.logy && y <= 0)) continue;
+        const float px = g.to_px_x(x);
+        count_at(px, g.to_px_y(y));
+        if (k < s.yerr.size() && std::isfinite(s.yerr[k]) && s.yerr[k] > 0) {
+          if (!g.logy || y - s.yerr[k] > 0) count_at(px, g.to_px_y(y - s.yerr[k]));
+          count_at(px, g.to_px_y(y + s.yerr[k]));
+        }
+      }
+    int best = 0;
+    for (int k = 1; k < 4; ++k)
+      if (covered[k] < covered[best]) best = k;
+    const ImVec2 b0 = corners[best];
     dl->AddRectFilled(b0, ImVec2(b0.x + bw, b0.y + bh), IM_COL32(255, 255, 255, 235));
     dl->AddRect(b0, ImVec2(b0.x + bw, b0.y + bh), IM_COL32(160, 160, 160, 255));
     for (std::size_t k = 0; k < named.size(); ++k) {

@@ -570,11 +570,12 @@ SceneSpec build_spec(const toml::table& root, const Ctx& c) {
 
   // [onset]
   auto on = section(c, root, "onset");
-  on.allow({"threshold", "stop_at_onset", "record", "candidates"});
+  on.allow({"threshold", "stop_at_onset", "record", "candidates", "edge_margin"});
   s.onset.candidates = on.choice("candidates", "surface", {"surface", "all"});
   s.onset.threshold = on.number("threshold", 0.1, 0.0, 10.0, "of the grain diameter", true);
   s.onset.stop_at_onset = on.boolean("stop_at_onset", false);
   s.onset.record = int(on.integer("record", 5, 1, 1000));
+  if (on.has("edge_margin")) s.onset.edge_margin = on.number("edge_margin", 0.0, 0.0, HUGE_VAL, "m");
 
   // [analysis]
   auto an = section(c, root, "analysis");

@@ -108,6 +108,9 @@ struct OnsetSpec {
   bool stop_at_onset = false;
   int record = 5;             // number of first movers recorded
   std::string candidates = "surface";  // "surface": exposed grains only; "all"
+  // Grains whose centre lies closer than this to the left or right side are no candidates
+  // (m; < 0: one mean grain diameter). The truncated domain's sides are not the test's soil.
+  double edge_margin = -1;
 };
 
 struct AnalysisSpec {

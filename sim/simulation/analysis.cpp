@@ -51,11 +51,24 @@ Analysis::Analysis(const scene::SceneSpec& s, const units::Preflight& p, const D
     // Candidates for first motion: the grains exposed to the fluid (surface grains), unless
     // onset.candidates = "all". Erosion starts at the surface; a deep grain shifting by 0.1 D is
     // compaction or creep of the regularised contacts, not erosion.
+    // Grains within onset.edge_margin (default one mean diameter) of the left or right side
+    // are left out too: there the bed is cut by the domain (a side wall the soil of the test
+    // does not have, or an open side whose outflow runs through the edge pores), and such
+    // grains were measured to move first for reasons of the truncation (x/H ~ +-1.3 in the
+    // reduced scenes).
     cand_.clear();
+    std::vector<std::size_t> pool;
     if (s.onset.candidates == "all")
-      for (std::size_t i = 0; i < sx_.size(); ++i) cand_.push_back(i);
+      for (std::size_t i = 0; i < sx_.size(); ++i) pool.push_back(i);
     else
-      cand_ = surface_ids_;
+      pool = surface_ids_;
+    double dmean = 0;
+    for (double r : sr_) dmean += 2 * r;
+    dmean /= double(std::max<std::size_t>(1, sr_.size()));
+    edge_margin_ = s.onset.edge_margin >= 0 ? s.onset.edge_margin : dmean;
+    const bool px = s.sides[0] == scene::SideKind::Periodic;
+    for (auto i : pool)
+      if (px || (sx_[i] >= edge_margin_ && sx_[i] <= s.lx - edge_margin_)) cand_.push_back(i);
     std::vector<double> cx, cy, d;
     for (auto i : cand_) {
       cx.push_back(sx_[i]);
@@ -343,6 +356,7 @@ io::Json Analysis::results(const FluidFields* f, const std::vector<double>* ffx,
     o["threshold_fraction_of_diameter"] = s_.onset.threshold;
     o["candidates"] = s_.onset.candidates;
     o["candidate_count"] = cand_.size();
+    o["edge_margin_m"] = edge_margin_;
     o["reference_settled"] = s_.grains.settle_time > 0 ? "positions after grains.settle_time of buoyant settling"
                                                        : "initial positions (settled bed file)";
     const auto& mv = onset_->movers();

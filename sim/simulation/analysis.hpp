@@ -78,6 +78,7 @@ class Analysis {
   std::vector<std::size_t> prominent_fixed_, prominent_grains_;
   std::vector<std::size_t> surface_ids_;
   std::vector<std::size_t> cand_;     // grains watched for first motion
+  double edge_margin_ = 0;           // m: candidates keep this far from the left/right sides
   std::vector<double> cx_, cy_;       // their current positions (gathered per check)
   std::vector<double> surface_x_, surface_top_;
   std::unique_ptr<probe::FirstMotionDetector> onset_;

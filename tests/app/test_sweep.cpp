@@ -386,6 +386,29 @@ TEST_CASE("tiny real study with --jobs 2 runs every case with jeterosion run", "
   fs::remove_all(d);
 }
 
+// Rows without the wall-time columns (they differ from run to run), sorted (order aside).
+std::vector<std::vector<std::string>> strip_wall_time(const CsvTable& t) {
+  std::vector<std::vector<std::string>> rows;
+  for (auto r : t.rows) {
+    for (std::size_t c = t.header.size(); c-- > 0;)
+      if (t.header[c].find("wall_time") != std::string::npos) r.erase(r.begin() + long(c));
+    rows.push_back(r);
+  }
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
+// Runs `study` under mpirun -n 2 (the hidden worker below on each rank) into out; "" if fine,
+// else the reason (for SKIP / FAIL messages).
+std::string run_under_mpi(const std::string& study, const fs::path& out, const std::string& exe,
+                          const fs::path& log) {
+  const std::string self = fs::read_symlink("/proc/self/exe").string();
+  const std::string cmd = "JE_SWEEP_STUDY=" + study + " JE_SWEEP_OUT=" + out.string() + " JE_SWEEP_EXE=" + exe +
+                          " mpirun --oversubscribe --allow-run-as-root -n 2 " + self + " '[.mpi_worker]' > " +
+                          log.string() + " 2>&1";
+  return std::system(cmd.c_str()) == 0 ? "" : "mpirun failed";
+}
+
 // Hidden worker: `mpirun -n 2 test_app "[.mpi_worker]"` runs sweep_main on every rank with the
 // study, folder and case binary named in the environment (mpirun passes it to local ranks).
 TEST_CASE("mpi worker (started by the MPI test)", "[.mpi_worker]") {
@@ -422,28 +445,63 @@ TEST_CASE("the same study under mpirun -n 2 gives the same results.csv as locall
   o.quiet = true;
   REQUIRE(sweep_main(o) == 0);
 
-  const std::string self = fs::read_symlink("/proc/self/exe").string();
-  const std::string cmd = "JE_SWEEP_STUDY=" + o.study_file + " JE_SWEEP_OUT=" + (d / "mpi").string() +
-                          " JE_SWEEP_EXE=" + exe + " mpirun --oversubscribe --allow-run-as-root -n 2 " + self +
-                          " '[.mpi_worker]' > " + (d / "mpi.txt").string() + " 2>&1";
-  const int rc = std::system(cmd.c_str());
+  const std::string err = run_under_mpi(o.study_file, d / "mpi", exe, d / "mpi.txt");
   INFO(slurp(d / "mpi.txt"));
-  REQUIRE(rc == 0);
-  auto strip = [](const CsvTable& t) {  // wall-time columns differ from run to run; order aside
-    std::vector<std::vector<std::string>> rows;
-    for (auto r : t.rows) {
-      for (std::size_t c = t.header.size(); c-- > 0;)
-        if (t.header[c].find("wall_time") != std::string::npos) r.erase(r.begin() + long(c));
-      rows.push_back(r);
-    }
-    std::sort(rows.begin(), rows.end());
-    return rows;
-  };
+  REQUIRE(err.empty());
   CsvTable local = read_csv((d / "local/results.csv").string());
   CsvTable mpi = read_csv((d / "mpi/results.csv").string());
   CHECK(local.header == mpi.header);
   REQUIRE(local.rows.size() == 6);
-  CHECK(strip(local) == strip(mpi));
+  CHECK(strip_wall_time(local) == strip_wall_time(mpi));
   CHECK(fs::exists(d / "mpi/summary.csv"));
   fs::remove_all(d);
+}
+
+// The shipped quick studies, for real (jeterosion run per case), locally with --jobs 2 and under
+// mpirun -n 2: every case finishes and both give the same results.csv, bit for bit in every
+// column but the wall time (same binary, same scene, same seed, 1 thread per case: the
+// determinism standard). Minutes each; the figures the README reports come from these studies.
+static void quick_study_both_ways(const std::string& name) {
+  if (!binary_supports("run")) {
+    WARN("skipped: " JE_BINARY " has no working 'run' subcommand");
+    return;
+  }
+  // kept in the test's working directory (build/studies/NAME): the study's plots and tables
+  fs::path d = fs::absolute(fs::path("studies") / name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  SweepOptions o;
+  o.study_file = kStudies + "/" + name + ".toml";
+  o.out_dir = (d / "local").string();
+  o.jobs = 2;
+  o.exe = JE_BINARY;
+  o.quiet = true;
+  CHECK(sweep_main(o) == 0);
+  CsvTable local = read_csv((d / "local/results.csv").string());
+  REQUIRE(local.rows.size() == 8);
+  for (auto& r : local.rows) CHECK(cell(local, r, "status") == "ok");
+  CHECK(fs::exists(d / "local/summary.csv"));
+  bool mpi = std::system("command -v mpirun > /dev/null 2>&1") == 0;
+#ifndef JE_HAVE_MPI
+  mpi = false;
+#endif
+  if (!mpi) {
+    WARN("MPI half skipped: mpirun not found or built without MPI");
+    return;
+  }
+  const std::string err = run_under_mpi(o.study_file, d / "mpi", JE_BINARY, d / "mpi.txt");
+  INFO(slurp(d / "mpi.txt"));
+  REQUIRE(err.empty());
+  CsvTable m = read_csv((d / "mpi/results.csv").string());
+  CHECK(local.header == m.header);
+  CHECK(strip_wall_time(local) == strip_wall_time(m));
+}
+
+TEST_CASE("quick_onset study: --jobs 2 and mpirun -n 2 give the same results.csv", "[integration][studies]") {
+  quick_study_both_ways("quick_onset");
+}
+
+TEST_CASE("quick_critical_velocity study: --jobs 2 and mpirun -n 2 give the same results.csv",
+          "[integration][studies]") {
+  quick_study_both_ways("quick_critical_velocity");
 }
