@@ -83,6 +83,11 @@ void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_
                                    PlotSeries::Markers, PlotSeries::Square), true));
     p.series.push_back(finite(line("3D round, eq. (4)", c.column("h_m"), c.column("u_eq4_m_per_s"), 0xd62728,
                                    PlotSeries::Markers, PlotSeries::Circle), true));
+    // The far-field laws diverge near h = -lambda (the virtual origin): the axis ends at twice
+    // the largest simulated u_m so the near field does not squash the comparison.
+    double umax = 0;
+    for (double u : p.series[0].y) umax = std::max(umax, u);
+    if (umax > 0) p.ymax = 2 * umax;
     // thin the marker series for legibility
     for (std::size_t k = 1; k < p.series.size(); ++k) {
       auto& s = p.series[k];
