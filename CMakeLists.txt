@@ -120,8 +120,15 @@ if(JE_BUILD_TESTS)
         if(_lib STREQUAL "app")
           add_dependencies(test_${mod} jeterosion)
         endif()
+        # The app tests include the real quick studies (minutes each, both ways): their own
+        # cap of 25 min, above ctest's --timeout 600 default for the rest.
+        if(mod STREQUAL "app")
+          set(_timeout 1500)
+        else()
+          set(_timeout 600)
+        endif()
         catch_discover_tests(test_${mod} WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
-          PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+          PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT ${_timeout})
       endif()
     endif()
   endforeach()

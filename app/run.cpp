@@ -103,10 +103,28 @@ struct FrameWriter {
     return {float(-2 * u / b), float(2 * u / b)};  // vorticity: shear layer u / (b/2)
   }
 
+  std::uint64_t last_steps = ~std::uint64_t(0);  // sim.steps() of the last cadence frame
+
   void write(sim::Simulation& sim, const std::string& dir, const std::string& prefix = "") {
     const auto& s = sim.spec();
     if (s.output.frames.empty()) return;
     double t0 = now_s();
+    if (!prefix.empty() && index > 0 && sim.steps() == last_steps) {
+      // the final frame is the last cadence frame: copy it instead of rendering it again
+      for (auto& f : s.output.frames) {
+        char from[256], to[256];
+        std::snprintf(from, sizeof from, "%s/frames/%s_%05d.png", dir.c_str(), f.c_str(), index - 1);
+        std::snprintf(to, sizeof to, "%s/frames/%s%s.png", dir.c_str(), prefix.c_str(), f.c_str());
+        std::error_code ec;
+        std::filesystem::copy_file(from, to, std::filesystem::copy_options::overwrite_existing, ec);
+        if (!ec) continue;
+        last_steps = ~std::uint64_t(0);  // could not copy: render it
+        write(sim, dir, prefix);
+        return;
+      }
+      seconds += now_s() - t0;
+      return;
+    }
     if (!r) r = std::make_unique<render::FrameRenderer>(s.output.frame_width, s.output.frame_height);
     FrameView v = sim.view();
     for (auto& f : s.output.frames) {
@@ -126,7 +144,10 @@ struct FrameWriter {
       render::write_png(name, img, 1);
       png_seconds += now_s() - tp;
     }
-    if (prefix.empty()) ++index;
+    if (prefix.empty()) {
+      ++index;
+      last_steps = sim.steps();
+    }
     seconds += now_s() - t0;
   }
 };

@@ -129,7 +129,7 @@ TEST_CASE("reduced jet on a fixed bed runs and writes profiles and per-grain hot
   std::string frames = out + "/rerender";
   CHECK(run("render " + out + " --field speed --out " + frames) == 0);
   CHECK(fs::exists(frames + "/speed_00000.png"));
-  CHECK(fs::exists(frames + "/speed_00004.png"));
+  CHECK(fs::exists(frames + "/speed_00002.png"));  // t = 0, 0.15, 0.3 s
 }
 
 TEST_CASE("render of a folder without snapshots is a clear error", "[integration]") {
