@@ -392,6 +392,18 @@ io::Json Analysis::results(const FluidFields* f, const std::vector<double>* ffx,
     r["grains"]["count"] = disks->size();
     r["grains"]["max_speed_m_per_s"] = vmax;
     scalars_.push_back({"grains.max_speed_m_per_s", vmax});
+    // Grains carried out through an open side (grains.contain_at_outlets = false) keep moving
+    // outside the lattice with no fluid force; they are counted here, not lost silently.
+    io::Json gone = io::Json::array();
+    std::size_t n_gone = 0;
+    for (std::size_t i = 0; i < disks->size(); ++i)
+      if (disks->x[i] < 0 || disks->x[i] > s_.lx || disks->y[i] < 0 || disks->y[i] > s_.ly) {
+        gone.push_back(double(i));
+        ++n_gone;
+      }
+    r["grains"]["left_domain_count"] = double(n_gone);
+    r["grains"]["left_domain_ids"] = gone;
+    scalars_.push_back({"grains.left_domain_count", double(n_gone)});
   }
   r["time_s"] = t;
   return r;

@@ -82,3 +82,43 @@ TEST_CASE("outlet sides hold the grains unless grains.contain_at_outlets = false
   CHECK(min_x(true) > -0.75e-3);
   CHECK(min_x(false) < -0.01);  // gone through the open side
 }
+
+TEST_CASE("a coupled grain carried out through an open side is handled and reported", "[integration]") {
+  // contain_at_outlets = false: a 2 mm grain thrown at 0.5 m/s into the left outlet of a coupled
+  // run (fluid at rest, MRT). Expected: no crash, no instability stop; the grain leaves the
+  // lattice (its links and solid cells go with it) and results count it in grains.left_domain.
+  const char* text = R"(
+[scene]
+name = "leave"
+effects = ["fluid", "grains", "coupling"]
+duration = 0.2
+[domain]
+size = [0.02, 0.01]
+dx = 2.5e-4
+[fluid]
+density = 1000.0
+viscosity = 1e-5
+lattice_speed = 5.0
+[boundary]
+left = "outlet"
+right = "outlet"
+[grains]
+density = 2650
+contain_at_outlets = false
+[[grain]]
+center = [0.0015, 0.005]
+radius = 0.001
+velocity = [-0.5, 0.0]
+)";
+  sim::Simulation s(scene::parse_scene_text(text, "leave.toml"));
+  const double m0 = s.total_fluid_mass();
+  while (!s.finished()) s.step();
+  s.check_health();
+  io::Json r = s.results();
+  const std::string js = r.dump();
+  INFO(js);
+  CHECK(js.find("\"left_domain_count\": 1") != std::string::npos);
+  // the fluid the grain's cells held is returned to the lattice or leaves through the outlet:
+  // the lattice stays near its initial mass
+  CHECK(std::abs(s.total_fluid_mass() / m0 - 1) < 0.02);
+}
