@@ -105,25 +105,33 @@ struct FrameWriter {
 
   std::uint64_t last_steps = ~std::uint64_t(0);  // sim.steps() of the last cadence frame
 
+  // frames/<field>_<index>.png, or frames/<prefix><field>.png for a named frame ("final_")
+  static std::string frame_path(const std::string& dir, const std::string& prefix, const std::string& f, int index) {
+    char name[512];
+    if (prefix.empty())
+      std::snprintf(name, sizeof name, "%s/frames/%s_%05d.png", dir.c_str(), f.c_str(), index);
+    else
+      std::snprintf(name, sizeof name, "%s/frames/%s%s.png", dir.c_str(), prefix.c_str(), f.c_str());
+    return name;
+  }
+
   void write(sim::Simulation& sim, const std::string& dir, const std::string& prefix = "") {
     const auto& s = sim.spec();
     if (s.output.frames.empty()) return;
     double t0 = now_s();
     if (!prefix.empty() && index > 0 && sim.steps() == last_steps) {
-      // the final frame is the last cadence frame: copy it instead of rendering it again
+      // the named frame is the last cadence frame: copy it instead of rendering it again
+      bool copied = true;
       for (auto& f : s.output.frames) {
-        char from[256], to[256];
-        std::snprintf(from, sizeof from, "%s/frames/%s_%05d.png", dir.c_str(), f.c_str(), index - 1);
-        std::snprintf(to, sizeof to, "%s/frames/%s%s.png", dir.c_str(), prefix.c_str(), f.c_str());
         std::error_code ec;
-        std::filesystem::copy_file(from, to, std::filesystem::copy_options::overwrite_existing, ec);
-        if (!ec) continue;
-        last_steps = ~std::uint64_t(0);  // could not copy: render it
-        write(sim, dir, prefix);
+        std::filesystem::copy_file(frame_path(dir, "", f, index - 1), frame_path(dir, prefix, f, 0),
+                                   std::filesystem::copy_options::overwrite_existing, ec);
+        copied = copied && !ec;
+      }
+      if (copied) {
+        seconds += now_s() - t0;
         return;
       }
-      seconds += now_s() - t0;
-      return;
     }
     if (!r) r = std::make_unique<render::FrameRenderer>(s.output.frame_width, s.output.frame_height);
     FrameView v = sim.view();
@@ -135,13 +143,8 @@ struct FrameWriter {
       st.hi = range[f].hi;
       st.arrows = s.output.arrows && f == "speed";
       render::Image img = r->render(v, st);
-      char name[256];
-      if (prefix.empty())
-        std::snprintf(name, sizeof name, "%s/frames/%s_%05d.png", dir.c_str(), f.c_str(), index);
-      else
-        std::snprintf(name, sizeof name, "%s/frames/%s%s.png", dir.c_str(), prefix.c_str(), f.c_str());
       double tp = now_s();
-      render::write_png(name, img, 1);
+      render::write_png(frame_path(dir, prefix, f, index), img, 1);
       png_seconds += now_s() - tp;
     }
     if (prefix.empty()) {

@@ -14,6 +14,15 @@
 
 namespace je::sim {
 
+namespace {
+// Mean diameter (m) of disks of radii r (0 for none).
+double mean_diameter(const std::vector<double>& r) {
+  double d = 0;
+  for (double ri : r) d += 2 * ri;
+  return r.empty() ? 0.0 : d / double(r.size());
+}
+}  // namespace
+
 using scene::Effect;
 
 Analysis::Analysis(const scene::SceneSpec& s, const units::Preflight& p, const DiskSet& fixed,
@@ -62,10 +71,7 @@ Analysis::Analysis(const scene::SceneSpec& s, const units::Preflight& p, const D
       for (std::size_t i = 0; i < sx_.size(); ++i) pool.push_back(i);
     else
       pool = surface_ids_;
-    double dmean = 0;
-    for (double r : sr_) dmean += 2 * r;
-    dmean /= double(std::max<std::size_t>(1, sr_.size()));
-    edge_margin_ = s.onset.edge_margin >= 0 ? s.onset.edge_margin : dmean;
+    edge_margin_ = s.onset.edge_margin >= 0 ? s.onset.edge_margin : mean_diameter(sr_);
     const bool px = s.sides[0] == scene::SideKind::Periodic;
     for (auto i : pool)
       if (px || (sx_[i] >= edge_margin_ && sx_[i] <= s.lx - edge_margin_)) cand_.push_back(i);
@@ -164,10 +170,7 @@ void Analysis::surface(const std::vector<double>& x, const std::vector<double>& 
                        std::vector<std::size_t>& prominent, io::Json& out, const char* what) {
   const double H = s_.analysis.jet_height > 0 ? s_.analysis.jet_height : s_.ly;
   const double axis = s_.inlets.empty() ? s_.lx / 2 : s_.inlets[0].center;
-  double dmean = 0;
-  for (double ri : r) dmean += 2 * ri;
-  dmean /= std::max<std::size_t>(1, r.size());
-  auto surf = find_surface(x, y, r, s_.lx, dmean, s_.analysis.prominence, axis, H);
+  auto surf = find_surface(x, y, r, s_.lx, mean_diameter(r), s_.analysis.prominence, axis, H);
   prominent = surf.prominent;
   surface_ids_ = surf.surface_ids;
   surface_x_ = surf.profile_x;

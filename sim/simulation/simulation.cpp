@@ -63,7 +63,6 @@ struct FluidPart final : FluidBase {
   LatticeScale scale;
   // coupling (allocated only with obstacles / coupling)
   std::unique_ptr<coupling::CoupledStepper<T>> stepper;
-  std::unique_ptr<coupling::LinkSet> fixed_set;  // only with obstacles, while building
   std::unique_ptr<coupling::StaticFill<T>> fixed_fill;  // only with obstacles
   coupling::BodyMotion fixed_motion, grain_motion;
   coupling::BodyForces fixed_forces, grain_forces;
@@ -112,11 +111,10 @@ struct FluidPart final : FluidBase {
     inlet_lu.assign(inlets.size(), 0.0);
 
     coupling::Grid grid{p.nx, p.ny, periodic_x, periodic_y};
-    const bool any_disks = s.has(Effect::Obstacles) || s.has(Effect::Coupling);
-    if (any_disks) {
-      stepper = std::make_unique<coupling::CoupledStepper<T>>(
-          s.coupling.wall == scene::WallScheme::Simple ? coupling::WallScheme::Simple : coupling::WallScheme::Bouzidi);
-    }
+    const coupling::WallScheme wall =
+        s.coupling.wall == scene::WallScheme::Simple ? coupling::WallScheme::Simple : coupling::WallScheme::Bouzidi;
+    // the general per-body fill: moving grains only (fixed disks use StaticFill below)
+    if (s.has(Effect::Coupling)) stepper = std::make_unique<coupling::CoupledStepper<T>>(wall);
     if (s.has(Effect::Obstacles) && fixed.size()) {
       DiskView v;
       v.n = fixed.size();
@@ -124,13 +122,9 @@ struct FluidPart final : FluidBase {
       v.y = fixed.y.data();
       v.r = fixed.rh.data();  // already the hydraulic radius where it applies
       fixed_motion.assign(v, scale, 1.0);
-      fixed_set = std::make_unique<coupling::LinkSet>(coupling::build_fixed_disks(grid, lat.flags(), fixed_motion, &warnings));
-      // compiled once into per-direction streams (static_fill.hpp); the links themselves are
-      // not needed after this
-      fixed_fill = std::make_unique<coupling::StaticFill<T>>(
-          *fixed_set, fixed_motion,
-          s.coupling.wall == scene::WallScheme::Simple ? coupling::WallScheme::Simple : coupling::WallScheme::Bouzidi);
-      fixed_set.reset();
+      // links built once, compiled into per-direction streams (static_fill.hpp), then dropped
+      const coupling::LinkSet links = coupling::build_fixed_disks(grid, lat.flags(), fixed_motion, &warnings);
+      fixed_fill = std::make_unique<coupling::StaticFill<T>>(links, fixed_motion, wall);
       fixed_forces.resize(fixed.size());
       fixed_fx.assign(fixed.size(), 0);
       fixed_fy.assign(fixed.size(), 0);
