@@ -127,8 +127,19 @@ if(JE_BUILD_TESTS)
         else()
           set(_timeout 600)
         endif()
+        # Labels (ctest -L): `fast` = unit, validation and integration tests, the developer's
+        # edit-compile-test loop (about 2 min on 2 cores); `slow` = long validation runs (Catch
+        # tag [slow]); `study` = the real quick studies (tag [studies], minutes each).
+        # scripts/test.sh and CI run all three.
         catch_discover_tests(test_${mod} WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
-          PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT ${_timeout})
+          TEST_SPEC "~[studies]~[slow]~[.]"
+          PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT ${_timeout} LABELS fast)
+        catch_discover_tests(test_${mod} WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+          TEST_SPEC "[slow]"
+          PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT ${_timeout} LABELS slow)
+        catch_discover_tests(test_${mod} WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+          TEST_SPEC "[studies]"
+          PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT ${_timeout} LABELS study)
       endif()
     endif()
   endforeach()

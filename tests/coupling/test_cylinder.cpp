@@ -93,6 +93,6 @@ TEST_CASE("Schaefer-Turek 2D-1 cylinder drag, D = 10 cells: Bouzidi beats simple
 }
 
 TEST_CASE("Schaefer-Turek 2D-1 cylinder drag, D = 20 cells: Bouzidi beats simple BB",
-          "[validation]") {
+          "[validation][slow]") {
   check_resolution(20, 0.015);
 }
