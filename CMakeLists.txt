@@ -132,4 +132,11 @@ if(JE_BUILD_TESTS)
       endif()
     endif()
   endforeach()
+  # The bulk LBM kernel's vectorisation factor, read from GCC's vectoriser report (no timing).
+  add_test(NAME lbm_vectorisation_factor
+    COMMAND ${CMAKE_COMMAND} -DCXX_ID=${CMAKE_CXX_COMPILER_ID} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+      -DSRC=${CMAKE_SOURCE_DIR}/sim/lbm/collision.cpp -P ${CMAKE_SOURCE_DIR}/tests/lbm/check_vf.cmake
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  set_tests_properties(lbm_vectorisation_factor PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP: "
+    TIMEOUT 600)
 endif()

@@ -49,9 +49,30 @@ void validate(const CollisionParams& p) {
 }
 
 // ---- 2. kernel -------------------------------------------------------------------------------
-// One template body; `M` and `kForce` are compile-time, so each variant is straight-line code
-// and the x loop vectorises (checked with -fopt-info-vec-optimized). 9 loads + 9 stores + 1
-// flag byte per cell.
+// Rows per OpenMP chunk. Rows are handed out round-robin in chunks of kRowChunk, so a band of
+// rows with solids (a bed) is split evenly between the threads; every cell is still computed by
+// exactly one thread, so the bits do not depend on the thread count. Each population array is
+// read once per step whatever the row order (pull offsets are constant per direction), so the
+// interleaving costs no extra traffic.
+constexpr int kRowChunk = 4;
+
+// True when any cell of the row is solid: an OR over nx flag bytes (vectorised, 64 B per zmm
+// load; ~1/144 of the row's population traffic in double).
+inline bool row_has_solid(const std::uint8_t* __restrict fl, int nx) {
+  unsigned acc = 0;
+  for (int x = 0; x < nx; ++x) acc |= fl[x];
+  return acc != 0;
+}
+
+// One template body; `M` and `kForce` are compile-time, so each variant is straight-line code.
+// The bulk x loop touches only T-typed data (9 loads + 9 stores per cell), so the vectoriser
+// picks the natural factor (64 / sizeof(T) cells per zmm vector with AVX-512): a 1-byte flag in
+// that loop would set the factor to 64 cells (the narrowest type decides) and make every value
+// take 8 (double) or 4 (float) registers, which spilled. tests/lbm/check_vf.cmake checks the
+// factor in the vectoriser's report (the line marked "VF-CHECK" below).
+// Solid cells: the bulk loop computes them as fluid (their result is discarded), then a fix-up
+// pass, only in rows that contain solids, stores the pulled (streamed-only) values there, as the
+// select inside the loop did before: ghost storage stays finite and the bits are unchanged.
 template <class T, Collision M, bool kForce>
 void stream_collide(Lattice<T>& lat, const CollisionParams& p) {
   const int nx = lat.nx(), ny = lat.ny();
@@ -79,7 +100,7 @@ void stream_collide(Lattice<T>& lat, const CollisionParams& p) {
   // Below ~32k cells the fork/join costs more than the work (tests, tiny channels); each cell
   // is computed independently, so the result does not depend on this choice.
   const bool par = std::size_t(nx) * std::size_t(ny) >= 32768;
-#pragma omp parallel for schedule(static) if (par)
+#pragma omp parallel for schedule(static, kRowChunk) if (par)
   for (int y = 0; y < ny; ++y) {
     const std::size_t row = lat.idx(0, y);
     // Pull: f_i(x) = src_i(x - c_i). Row pointers hoisted, offsets -(cx + cy*stride).
@@ -103,6 +124,7 @@ void stream_collide(Lattice<T>& lat, const CollisionParams& p) {
     T* __restrict d8 = dp[8] + row;
     const std::uint8_t* __restrict fl = flags + row;
 
+    // VF-CHECK: the bulk loop (its vectorisation factor is tested).
 #pragma omp simd
     for (int x = 0; x < nx; ++x) {
       const T f0 = s0[x], f1 = s1[x], f2 = s2[x], f3 = s3[x], f4 = s4[x], f5 = s5[x],
@@ -210,18 +232,31 @@ void stream_collide(Lattice<T>& lat, const CollisionParams& p) {
         g7 = f7 - (diag - dd - hh + r);
         g8 = f8 - (diag + dd - hh - r);
       }
-      // Solid cells: stream only (ghost storage must stay finite, never physical).
-      const bool solid = fl[x] != 0;
-      d0[x] = solid ? f0 : g0;
-      d1[x] = solid ? f1 : g1;
-      d2[x] = solid ? f2 : g2;
-      d3[x] = solid ? f3 : g3;
-      d4[x] = solid ? f4 : g4;
-      d5[x] = solid ? f5 : g5;
-      d6[x] = solid ? f6 : g6;
-      d7[x] = solid ? f7 : g7;
-      d8[x] = solid ? f8 : g8;
+      d0[x] = g0;
+      d1[x] = g1;
+      d2[x] = g2;
+      d3[x] = g3;
+      d4[x] = g4;
+      d5[x] = g5;
+      d6[x] = g6;
+      d7[x] = g7;
+      d8[x] = g8;
     }
+    // Solid cells: stream only (ghost storage must stay finite, never physical). The row was
+    // just written, so this pass runs from cache; rows without solids skip it.
+    if (row_has_solid(fl, nx))
+      for (int x = 0; x < nx; ++x)
+        if (fl[x] != 0) {
+          d0[x] = s0[x];
+          d1[x] = s1[x];
+          d2[x] = s2[x];
+          d3[x] = s3[x];
+          d4[x] = s4[x];
+          d5[x] = s5[x];
+          d6[x] = s6[x];
+          d7[x] = s7[x];
+          d8[x] = s8[x];
+        }
   }
 }
 

@@ -252,3 +252,133 @@ TEST_CASE("pick_stream_collide refuses tau <= 1/2 and rates outside (0,2)", "[un
   CHECK_NOTHROW(pick_stream_collide<float>(p));
   CHECK(mrt_s_q(p) == Approx(8 * (2 - 1 / 0.6) / (8 - 1 / 0.6)));
 }
+
+namespace {
+
+// Perturbed populations on every slot (halo and ghost slots included), deterministic.
+template <class T>
+void fill_perturbed(Lattice<T>& lat) {
+  for (int y = -1; y <= lat.ny(); ++y)
+    for (int x = -1; x <= lat.nx(); ++x)
+      for (int q = 0; q < kQ; ++q) {
+        const double s = std::sin(0.37 * x + 0.71 * q) * std::cos(0.23 * y + 1.3 * q);
+        lat.src(q)[lat.idx(x, y)] = T(kW[q] * (1 + 0.02 * s));
+        lat.dst(q)[lat.idx(x, y)] = T(-1);
+      }
+}
+
+// Plain scalar BGK + Guo forcing of one cell in double (the textbook form, Guo, Zheng & Shi
+// 2002, PRE 65:046308): f*_i = f_i - (f_i - f^eq_i)/tau + (1 - 1/(2 tau)) w_i [3(c_i - u) +
+// 9 (c_i.u) c_i].F, u = (sum f c + F/2)/rho.
+void bgk_reference(const double* f, const CollisionParams& p, double* out) {
+  double rho = 0, jx = 0, jy = 0;
+  for (int q = 0; q < kQ; ++q) {
+    rho += f[q];
+    jx += kCx[q] * f[q];
+    jy += kCy[q] * f[q];
+  }
+  const double ux = (jx + 0.5 * p.force_x) / rho, uy = (jy + 0.5 * p.force_y) / rho;
+  for (int q = 0; q < kQ; ++q) {
+    const double cu = kCx[q] * ux + kCy[q] * uy;
+    const double feq = kW[q] * rho * (1 + 3 * cu + 4.5 * cu * cu - 1.5 * (ux * ux + uy * uy));
+    const double src = (1 - 0.5 / p.tau) * kW[q] *
+                       (3 * ((kCx[q] - ux) * p.force_x + (kCy[q] - uy) * p.force_y) +
+                        9 * cu * (kCx[q] * p.force_x + kCy[q] * p.force_y));
+    out[q] = f[q] - (f[q] - feq) / p.tau + src;
+  }
+}
+
+// The solid fix-up pass against the same kernel without solids, for one variant.
+template <class T>
+void check_solid_fixup(Collision m, bool forced) {
+  const int nx = 203, ny = 171;  // odd width: vector body plus epilogue; > 32k cells: threaded
+  CollisionParams p;
+  p.model = m;
+  p.tau = 0.62;
+  if (forced) {
+    p.force_x = 1e-5;
+    p.force_y = -3e-6;
+  }
+  auto fn = pick_stream_collide<T>(p);
+  Lattice<T> with(nx, ny), without(nx, ny);
+  fill_perturbed(with);
+  fill_perturbed(without);
+  auto solid = [](int x, int y) {
+    return std::hypot(x - 50.0, y - 40.0) < 17 || (y >= 100 && (x / 7 + y / 5) % 3 == 0) ||
+           (y == 150);  // a disk, a patchy band of rows, one fully solid row
+  };
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x)
+      if (solid(x, y)) with.flags()[with.idx(x, y)] = kSolid;
+  fn(with, p);
+  fn(without, p);
+  long bad_fluid = 0, bad_solid = 0;
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x) {
+      const std::size_t c = with.idx(x, y);
+      for (int q = 0; q < kQ; ++q) {
+        const T got = with.dst(q)[c];
+        if (solid(x, y)) {
+          // Stream only: the pulled value src_q(x - c_q), bit for bit.
+          const T pulled = with.src(q)[with.idx(x - kCx[q], y - kCy[q])];
+          bad_solid += std::memcmp(&got, &pulled, sizeof(T)) != 0;
+        } else {
+          const T ref = without.dst(q)[c];
+          bad_fluid += std::memcmp(&got, &ref, sizeof(T)) != 0;
+        }
+      }
+    }
+  INFO("model " << int(m) << " forced " << forced << " sizeof(T) " << sizeof(T));
+  CHECK(bad_solid == 0);
+  CHECK(bad_fluid == 0);
+}
+
+}  // namespace
+
+TEST_CASE("Solid cells are streamed only; fluid cells get the same bits as without solids",
+          "[unit]") {
+  // The bulk loop computes every cell as fluid and a fix-up pass stores the pulled values into
+  // solid cells (rows with solids only). Pass: every solid slot equals its pulled source value
+  // and every fluid slot equals the all-fluid run's value, bit for bit, for all 12 variants.
+  for (Collision m : {Collision::Bgk, Collision::Trt, Collision::Mrt})
+    for (bool forced : {false, true}) {
+      check_solid_fixup<double>(m, forced);
+      check_solid_fixup<float>(m, forced);
+    }
+}
+
+TEST_CASE("Fused BGK kernel matches a plain scalar BGK + Guo step", "[validation]") {
+  // Reference: the textbook per-cell BGK with Guo forcing in double (bgk_reference above), on
+  // perturbed populations (|f/w - 1| <= 2 %). The kernel reorders the sums (pair halves, shared
+  // terms), so only round-off may differ. Tolerance: 1e-14 absolute in double (f ~ 0.1-0.4,
+  // a few ulps), 2e-7 in float (a few float ulps of 0.44).
+  for (bool forced : {false, true}) {
+    CollisionParams p;
+    p.tau = 0.62;
+    if (forced) {
+      p.force_x = 1e-5;
+      p.force_y = -3e-6;
+    }
+    auto run = [&](auto tag, double tol) {
+      using T = decltype(tag);
+      Lattice<T> lat(67, 45);
+      fill_perturbed(lat);
+      for (int x = 0; x < 67; x += 9) lat.flags()[lat.idx(x, 20)] = kSolid;
+      pick_stream_collide<T>(p)(lat, p);
+      double err = 0;
+      for (int y = 0; y < lat.ny(); ++y)
+        for (int x = 0; x < lat.nx(); ++x) {
+          if (lat.flags()[lat.idx(x, y)] != kFluid) continue;
+          double f[kQ], out[kQ];
+          for (int q = 0; q < kQ; ++q) f[q] = lat.src(q)[lat.idx(x - kCx[q], y - kCy[q])];
+          bgk_reference(f, p, out);
+          for (int q = 0; q < kQ; ++q)
+            err = std::max(err, std::abs(double(lat.dst(q)[lat.idx(x, y)]) - out[q]));
+        }
+      INFO("forced " << forced << " sizeof(T) " << sizeof(T) << " max |f* - ref| = " << err);
+      CHECK(err < tol);
+    };
+    run(double{}, 1e-14);
+    run(float{}, 2e-7);
+  }
+}
