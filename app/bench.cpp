@@ -1,10 +1,14 @@
-// `jeterosion bench`: memory roofline, LBM MLUPS per collision model x precision x threads,
-// DEM grain-steps/s, and the fixed-bed coupled scene against the fluid-only lattice.
+// `jeterosion bench`: memory roofline (regular and streaming-store triads), LBM MLUPS per
+// collision model x precision x threads against a plain reference kernel measured alongside,
+// DEM grain-steps/s, the fixed-bed scene against the fluid-only lattice, and the paper-scale
+// coupled step against the reference kernel's step on the same lattice (docs/benchmarks.md).
 // All figures of one table are measured side by side in one run (the machine is shared).
 #include <omp.h>
 
 #include <chrono>
+#include <algorithm>
 #include <cstdio>
+#include <map>
 #include <string>
 
 #include "app/commands.hpp"
@@ -26,6 +30,9 @@ double now_s() {
 // MLUPS of a scene's full step plan (all stages) over `seconds`.
 struct SceneCost {
   double mlups = 0, ms_per_step = 0;
+  std::uint64_t cells = 0, fluid_cells = 0;  // lattice cells, of which fluid (end of the window)
+  int nx = 0, ny = 0;
+  bool float_precision = false;
   std::vector<std::pair<std::string, double>> stage_ms;  // per LBM step, sub-cycles summed
 };
 
@@ -57,6 +64,12 @@ SceneCost scene_cost(const std::string& path, const std::vector<std::string>& se
   c.ms_per_step = dt / double(n) * 1e3;
   c.mlups = double(n) * double(s.cells()) / dt * 1e-6;
   for (auto& st : s.plan().stages()) c.stage_ms.emplace_back(st.name, st.seconds / double(n) * 1e3);
+  c.cells = s.cells();
+  const sim::FluidFields& f = s.compute_fields();  // NaN in solid cells
+  c.nx = f.nx;
+  c.ny = f.ny;
+  for (float u : f.ux) c.fluid_cells += u == u;
+  c.float_precision = spec.fluid.precision == scene::Precision::Float;
   return c;
 }
 }  // namespace
@@ -73,38 +86,51 @@ int bench_main(const BenchOptions& o) {
   j["machine"]["note"] = "figures measured side by side in one bench run";
   const bool all = o.only == "all";
   if (all || o.only == "lbm") {
-    std::printf("memory bandwidth (STREAM-like triad)\n");
+    std::printf("memory bandwidth (STREAM-like triad a = b + s c, 24 B counted per element)\n");
     io::Json bw = io::Json::object();
-    std::vector<double> bwt;
+    std::vector<double> bwt, bwnt;
     for (int t : threads) {
-      double gb = lbm::stream_triad_bandwidth_gbs(t);
+      const double gb = lbm::stream_triad_bandwidth_gbs(t);
+      const double nt = lbm::stream_triad_nt_bandwidth_gbs(t);
       bwt.push_back(gb);
+      bwnt.push_back(nt);
       bw[std::to_string(t) + "_threads_GB_per_s"] = gb;
-      std::printf("  %d thread(s): %.1f GB/s\n", t, gb);
+      bw[std::to_string(t) + "_threads_streaming_GB_per_s"] = nt;
+      std::printf("  %d thread(s): regular stores %.1f GB/s, streaming stores %.1f GB/s\n", t, gb, nt);
     }
     j["bandwidth"] = bw;
-    std::printf("\nLBM fused stream-collide, periodic box (roofline: 144 B/node double, 72 B/node float)\n");
-    std::printf("  %-6s %-4s %-6s %-8s %10s %10s\n", "size", "thr", "model", "prec", "MLUPS", "roofline");
+    std::printf("\nLBM fused stream-collide, periodic box, against the plain reference kernel measured in\n"
+                "interleaved blocks in the same process. roof: share of the streaming-store roofline\n"
+                "(streaming triad GB/s / (2 x 9 x sizeof(T)) B per node: 144 B double, 72 B float)\n");
+    std::printf("  %-5s %-3s %-6s %-7s %8s %7s %6s\n", "size", "thr", "prec", "kernel", "MLUPS",
+                "x ref", "roof");
     io::Json rows = io::Json::array();
     const char* names[3] = {"bgk", "trt", "mrt"};
     for (int n : sizes)
       for (std::size_t ti = 0; ti < threads.size(); ++ti)
-        for (int m = 0; m < 3; ++m)
-          for (int fp = 0; fp < 2; ++fp) {
-            double ml = lbm::measure_mlups(lbm::Collision(m), fp == 1, n, threads[ti], secs);
-            double roof = bwt[ti] * 1e3 / (fp ? 72.0 : 144.0);
-            std::printf("  %-6d %-4d %-6s %-8s %10.1f %9.0f%%\n", n, threads[ti], names[m], fp ? "float" : "double", ml,
-                        100 * ml / roof);
+        for (int fp = 0; fp < 2; ++fp) {
+          const lbm::KernelRates k = lbm::measure_kernels(fp == 1, n, n, threads[ti], secs);
+          const double roof = bwnt[ti] > 0 ? bwnt[ti] * 1e3 / (fp ? 72.0 : 144.0) : 0;
+          auto line = [&](const std::string& name, double ml) {
+            std::printf("  %-5d %-3d %-6s %-7s %8.1f %6.2fx %5.0f%%\n", n, threads[ti],
+                        fp ? "float" : "double", name.c_str(), ml, ml / k.reference,
+                        roof > 0 ? 100 * ml / roof : 0.0);
             io::Json r = io::Json::object();
             r["size"] = n;
             r["threads"] = threads[ti];
-            r["model"] = names[m];
+            r["model"] = name;
             r["precision"] = fp ? "float" : "double";
             r["mlups"] = ml;
-            r["roofline_mlups"] = roof;
-            r["share_of_roofline"] = ml / roof;
+            r["over_reference"] = ml / k.reference;
+            r["streaming_roofline_mlups"] = roof;
+            r["share_of_streaming_roofline"] = roof > 0 ? ml / roof : 0.0;
             rows.push_back(r);
-          }
+          };
+          line("ref", k.reference);
+          for (int m = 0; m < 3; ++m) line(names[m], k.model[m]);
+          for (int m = 0; m < 3; ++m)
+            if (k.streaming[m] > 0) line(std::string(names[m]) + "-nt", k.streaming[m]);
+        }
     j["lbm"] = rows;
   }
   if (all || o.only == "dem") {
@@ -128,34 +154,42 @@ int bench_main(const BenchOptions& o) {
     std::printf("\nScenes (full step plan, %d threads)\n", maxt);
     io::Json rows = io::Json::array();
     struct Case {
+      const char* key;
       const char* label;
       const char* file;
       std::vector<std::string> sets;
       bool fluid_only;
     };
     std::vector<Case> cases = {
-        {"fixed bed (fluid + obstacles)", "jet_fixed_bed.toml", {}, false},
-        {"same lattice, fluid only", "jet_fixed_bed.toml", {}, true},
-        {"erosion onset (coupled, moving grains)", "erosion_onset.toml", {}, false},
+        {"bed", "fixed bed (fluid + obstacles)", "jet_fixed_bed.toml", {}, false},
+        {"fluid", "same lattice, fluid only", "jet_fixed_bed.toml", {}, true},
+        {"onset", "erosion onset (coupled, moving grains)", "erosion_onset.toml", {}, false},
+        {"paper", "paper-scale onset (coupled, moving grains)", "erosion_onset_paper.toml", {}, false},
     };
-    if (o.quick)
+    if (o.quick) {
+      cases.pop_back();  // the paper-scale case needs ~1 min of set-up: not in --quick
       for (auto& c : cases)
         if (c.file != std::string("erosion_onset.toml")) c.file = "jet_fixed_bed_ci.toml";
-    double base = 0, bed = 0;
+    }
+    std::map<std::string, SceneCost> got;
     for (auto& c : cases) {
       SceneCost sc;
       try {
         sc = scene_cost(dir + c.file, c.sets, secs * 2, c.fluid_only);
       } catch (const std::exception& e) {
-        std::printf("  %-42s skipped: %s\n", c.label, e.what());
+        std::printf("  %-44s skipped: %s\n", c.label, e.what());
         continue;
       }
-      std::printf("  %-42s %8.1f MLUPS  %8.3f ms/step\n", c.label, sc.mlups, sc.ms_per_step);
+      std::printf("  %-44s %8.1f MLUPS  %8.3f ms/step  (%d x %d cells, %.1f %% fluid)\n", c.label,
+                  sc.mlups, sc.ms_per_step, sc.nx, sc.ny,
+                  100.0 * double(sc.fluid_cells) / double(std::max<std::uint64_t>(1, sc.cells)));
       io::Json r = io::Json::object();
       r["case"] = c.label;
       r["scene"] = c.file;
       r["mlups"] = sc.mlups;
       r["ms_per_step"] = sc.ms_per_step;
+      r["cells"] = double(sc.cells);
+      r["fluid_cells"] = double(sc.fluid_cells);
       io::Json st = io::Json::object();
       for (auto& [name, ms] : sc.stage_ms) {
         std::printf("      %-30s %8.3f ms/step\n", name.c_str(), ms);
@@ -163,12 +197,52 @@ int bench_main(const BenchOptions& o) {
       }
       r["stage_ms_per_step"] = st;
       rows.push_back(r);
-      if (std::string(c.label).rfind("fixed bed", 0) == 0) bed = sc.mlups;
-      if (std::string(c.label).rfind("same lattice", 0) == 0) base = sc.mlups;
+      got[c.key] = sc;
     }
-    if (base > 0 && bed > 0) {
-      std::printf("  fixed-bed / fluid-only MLUPS ratio: %.2f (target >= 0.75)\n", bed / base);
-      j["fixed_bed_over_fluid_only"] = bed / base;
+    auto stage = [](const SceneCost& c, const char* name) {
+      for (auto& [n, ms] : c.stage_ms)
+        if (n == name) return ms;
+      return 0.0;
+    };
+    if (got.count("bed") && got.count("fluid")) {
+      const double ratio = got["bed"].mlups / got["fluid"].mlups;
+      std::printf("  fixed-bed / fluid-only MLUPS ratio: %.2f (target >= 0.75)\n", ratio);
+      j["fixed_bed_over_fluid_only"] = ratio;
+      // Bulk kernel per cell: the same lattice with and without obstacles (issue target: per
+      // fluid cell within 15 %). Per lattice cell is what the kernel does (it computes solid cells
+      // as fluid and fixes them up); per fluid cell adds the solid fraction.
+      const SceneCost& fl = got["fluid"];
+      const double ns_fluid = stage(fl, "lbm.stream_collide") * 1e6 / double(fl.cells);
+      io::Json bk = io::Json::object();
+      for (const char* key : {"bed", "paper"}) {
+        if (!got.count(key)) continue;
+        const SceneCost& c = got[key];
+        if (c.cells != fl.cells) continue;
+        const double ms = stage(c, "lbm.stream_collide");
+        const double per_cell = ms * 1e6 / double(c.cells), per_fluid = ms * 1e6 / double(c.fluid_cells);
+        std::printf("  bulk kernel %-5s vs fluid only: %.2f ns/cell (%.2fx), %.2f ns/fluid cell (%.2fx); "
+                    "fluid only %.2f ns/cell\n",
+                    key, per_cell, per_cell / ns_fluid, per_fluid, per_fluid / ns_fluid, ns_fluid);
+        io::Json b = io::Json::object();
+        b["ns_per_cell"] = per_cell;
+        b["ns_per_fluid_cell"] = per_fluid;
+        b["fluid_only_ns_per_cell"] = ns_fluid;
+        bk[key] = b;
+      }
+      j["bulk_kernel_per_cell"] = bk;
+    }
+    if (got.count("paper")) {
+      // The coupled step against the plain reference kernel's step on the same lattice size,
+      // precision and thread count, measured now in this process.
+      const SceneCost& c = got["paper"];
+      const lbm::KernelRates k = lbm::measure_kernels(c.float_precision, c.nx, c.ny, maxt, secs);
+      const double ref_ms = double(c.cells) / k.reference * 1e-3;
+      std::printf("  paper-scale coupled step %.3f ms vs reference kernel step %.3f ms (%d x %d, %s): "
+                  "%.2fx (target <= 2.0)\n",
+                  c.ms_per_step, ref_ms, c.nx, c.ny, c.float_precision ? "float" : "double",
+                  c.ms_per_step / ref_ms);
+      j["paper_step_over_reference"] = c.ms_per_step / ref_ms;
+      j["paper_reference_ms_per_step"] = ref_ms;
     }
     j["scenes"] = rows;
   }

@@ -4,7 +4,13 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <memory>
+#include <vector>
+
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 #include "sim/lbm/fields.hpp"
 
@@ -43,7 +49,180 @@ double stream_triad_bandwidth_gbs(int threads) {
   return 24.0 * double(n) / best * 1e-9;
 }
 
+double stream_triad_nt_bandwidth_gbs(int threads) {
+#if !defined(__SSE2__)
+  return 0;
+#else
+  const std::size_t n = std::size_t(1) << 25;
+  auto alloc = [&] { return static_cast<double*>(std::aligned_alloc(64, n * sizeof(double))); };
+  double* __restrict pa = alloc();
+  double* __restrict pb = alloc();
+  double* __restrict pc = alloc();
+  const long long ln = static_cast<long long>(n);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (long long i = 0; i < ln; ++i) {
+    pa[i] = 0;
+    pb[i] = 1;
+    pc[i] = 2;
+  }
+#if defined(__AVX512F__)
+  constexpr long long w = 8;
+#elif defined(__AVX__)
+  constexpr long long w = 4;
+#else
+  constexpr long long w = 2;
+#endif
+  double best = 1e300;
+  for (int rep = 0; rep < 5; ++rep) {
+    const double t0 = now_s();
+#pragma omp parallel num_threads(threads)
+    {
+#pragma omp for schedule(static) nowait
+      for (long long i = 0; i < ln; i += w) {
+#if defined(__AVX512F__)
+        _mm512_stream_pd(pa + i, _mm512_add_pd(_mm512_load_pd(pb + i),
+                                               _mm512_mul_pd(_mm512_set1_pd(3.0), _mm512_load_pd(pc + i))));
+#elif defined(__AVX__)
+        _mm256_stream_pd(pa + i, _mm256_add_pd(_mm256_load_pd(pb + i),
+                                               _mm256_mul_pd(_mm256_set1_pd(3.0), _mm256_load_pd(pc + i))));
+#else
+        _mm_stream_pd(pa + i, _mm_add_pd(_mm_load_pd(pb + i), _mm_mul_pd(_mm_set1_pd(3.0), _mm_load_pd(pc + i))));
+#endif
+      }
+      _mm_sfence();
+    }
+    best = std::min(best, now_s() - t0);
+  }
+  volatile double sink = pa[n / 2];
+  (void)sink;
+  std::free(pa);
+  std::free(pb);
+  std::free(pc);
+  return 24.0 * double(n) / best * 1e-9;
+#endif
+}
+
 namespace {
+
+// ---- the plain reference kernel ----------------------------------------------------------------
+// The simplest correct D2Q9 SoA pull BGK on a periodic nx x ny box, written for the bench as the
+// yardstick of the product kernels: no flags, no forcing, no boundaries, equilibrium in its
+// textbook form f_i^eq = w_i rho (1 + 3 c.u + 4.5 (c.u)^2 - 1.5 u^2), one omp simd loop per row.
+// Storage: 9 + 9 arrays of (nx + 2) x ny (one halo column each side, refreshed every step; y
+// wraps by row index), placed at different offsets modulo 4 KiB like Lattice (same-offset
+// arrays lose ~20 % to 4K aliasing, which would flatter the product kernels).
+template <class T>
+struct RefBox {
+  int nx, ny;
+  std::size_t s;  // row stride
+  std::vector<T> mem;
+  T* a[kQ];
+  T* b[kQ];
+  RefBox(int nx_, int ny_) : nx(nx_), ny(ny_), s(std::size_t(nx_) + 2) {
+    const std::size_t page = 4096 / sizeof(T), n = s * ny;
+    const std::size_t per = (n + page - 1) / page * page + page;
+    mem.resize(per * 2 * kQ + page);
+    T* base = mem.data() + (page - (reinterpret_cast<std::uintptr_t>(mem.data()) % 4096) / sizeof(T)) % page;
+    for (int q = 0; q < kQ; ++q) {
+      a[q] = base + (2 * q) * per + (64 * (2 * q + 1)) / sizeof(T);
+      b[q] = base + (2 * q + 1) * per + (64 * (2 * q + 1) + 2048) / sizeof(T);
+    }
+    // Rest state, first touch by the threads of the row loop.
+#pragma omp parallel for schedule(static)
+    for (int y = 0; y < ny; ++y)
+      for (int q = 0; q < kQ; ++q)
+        for (std::size_t x = 0; x < s; ++x) a[q][y * s + x] = b[q][y * s + x] = T(kW[q]);
+  }
+  void step(T omega) {
+    for (int q = 0; q < kQ; ++q)
+      for (int y = 0; y < ny; ++y) {
+        a[q][y * s] = a[q][y * s + nx];
+        a[q][y * s + nx + 1] = a[q][y * s + 1];
+      }
+#pragma omp parallel for schedule(static)
+    for (int y = 0; y < ny; ++y) {
+      const T* p[kQ];
+      T* d[kQ];
+      for (int q = 0; q < kQ; ++q) {
+        const int ys = (y - kCy[q] + ny) % ny;
+        p[q] = a[q] + ys * s + 1 - kCx[q];
+        d[q] = b[q] + y * s + 1;
+      }
+#pragma omp simd
+      for (int x = 0; x < nx; ++x) {
+        T f[kQ];
+        T rho = 0, jx = 0, jy = 0;
+        for (int q = 0; q < kQ; ++q) {
+          f[q] = p[q][x];
+          rho += f[q];
+          jx += T(kCx[q]) * f[q];
+          jy += T(kCy[q]) * f[q];
+        }
+        const T ux = jx / rho, uy = jy / rho, usq = T(1.5) * (ux * ux + uy * uy);
+        for (int q = 0; q < kQ; ++q) {
+          const T cu = T(kCx[q]) * ux + T(kCy[q]) * uy;
+          const T feq = T(kW[q]) * rho * (T(1) + T(3) * cu + T(4.5) * cu * cu - usq);
+          d[q][x] = f[q] + omega * (feq - f[q]);
+        }
+      }
+    }
+    for (int q = 0; q < kQ; ++q) std::swap(a[q], b[q]);
+  }
+};
+
+template <class T>
+KernelRates kernels_impl(int nx, int ny, int threads, double seconds) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  KernelRates out;
+  {
+    RefBox<T> ref(nx, ny);
+    Lattice<T> lat(nx, ny);
+    // First touch in parallel, in the kernel's row chunks.
+    for (int pass = 0; pass < 2; ++pass) {
+#pragma omp parallel for schedule(static, 4)
+      for (int y = -1; y <= ny; ++y)
+        for (int q = 0; q < kQ; ++q) {
+          T* f = lat.src(q) + lat.idx(-1, y);
+          for (int x = 0; x < nx + 2; ++x) f[x] = T(kW[q]);
+        }
+      lat.swap();
+    }
+    CollisionParams p;
+    p.tau = 0.6;
+    StreamCollideFn<T> fn[3], nt[3];
+    for (int m = 0; m < 3; ++m) {
+      p.model = Collision(m);
+      fn[m] = pick_stream_collide<T>(p);
+      nt[m] = pick_stream_collide_streaming<T>(p);
+    }
+    const std::size_t cells = std::size_t(nx) * ny;
+    const int steps = std::max(2, int(3e7 / double(cells)));  // ~0.1 s per block at 300 MLUPS
+    auto block = [&](auto&& one_step) {
+      one_step();  // re-warm after the other kernel's block
+      const double t0 = now_s();
+      for (int i = 0; i < steps; ++i) one_step();
+      return double(cells) * steps / (now_s() - t0) * 1e-6;
+    };
+    const T omega = T(1.0 / p.tau);
+    double spent = 0;
+    const int kinds = 1 + 3 + (nt[0] ? 2 : 0);
+    for (int round = 0; round < 3 || spent < seconds * kinds; ++round) {
+      const double t0 = now_s();
+      out.reference = std::max(out.reference, block([&] { ref.step(omega); }));
+      for (int m = 0; m < 3; ++m) {
+        p.model = Collision(m);
+        out.model[m] = std::max(out.model[m], block([&] { step_periodic(lat, fn[m], p); }));
+        if (nt[m] && m != 1)
+          out.streaming[m] = std::max(out.streaming[m], block([&] { step_periodic(lat, nt[m], p); }));
+      }
+      spent += now_s() - t0;
+    }
+  }
+  omp_set_num_threads(saved);
+  return out;
+}
+
 template <class T>
 double mlups_impl(Collision model, int n, int threads, double seconds) {
   const int saved = omp_get_max_threads();
@@ -87,4 +266,11 @@ double measure_mlups(Collision model, bool float_precision, int n, int threads, 
                          : mlups_impl<double>(model, n, threads, seconds);
 }
 
+}  // namespace je::lbm
+
+namespace je::lbm {
+KernelRates measure_kernels(bool float_precision, int nx, int ny, int threads, double seconds) {
+  return float_precision ? kernels_impl<float>(nx, ny, threads, seconds)
+                         : kernels_impl<double>(nx, ny, threads, seconds);
+}
 }  // namespace je::lbm

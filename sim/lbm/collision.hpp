@@ -7,7 +7,7 @@
 //    relaxed with w+ = 1/tau (sets nu), antisymmetric with w- from the magic parameter
 //    Lambda = (1/w+ - 1/2)(1/w- - 1/2). Lambda = 3/16: half-way bounce-back Poiseuille exact for
 //    any tau; 1/4 (default): best stability.
-//  * MRT (Lallemand & Luo 2000, PRE 61:6546, Eq. 7 order; shared/reference/validation.md §1):
+//  * MRT (Lallemand & Luo 2000, PRE 61:6546, Eq. 7 order):
 //    m = M f, m* = m - S (m - m^eq) + (I - S/2) m_F, f* = M^-1 m* with
 //    M^-1 = M^T diag(1/9,1/36,1/36,1/6,1/12,1/6,1/12,1/4,1/4), written out in straight-line code.
 //    S = diag(0, s_e, s_eps, 0, s_q, 0, s_q, s_nu, s_nu), s_nu = 1/tau. magic_sq sets
@@ -21,11 +21,13 @@
 // (halo and ghost slots must be filled beforehand: wrap_periodic / DomainBoundary::apply /
 // SolidLinks::apply), writes dst_i(x) for those cells only, and does NOT swap; the caller calls
 // Lattice::swap() (or use step()). Cells flagged kSolid are streamed but not collided
-// (dst = pulled values), so their ghost content stays finite whatever it is; the flag costs
-// 1 B/node of the 2*9*sizeof(T) B/node traffic.
-// Cost: memory bound, 144 B/node (double) or 72 B/node (float) plus write-allocate;
-// OpenMP static schedule over rows, each thread writes only its own rows -> results are
-// bit-identical for any thread count.
+// (dst = pulled values), so their ghost content stays finite whatever it is. The SIMD loop
+// computes every cell as fluid; a fix-up pass stores the pulled values into the solid cells of
+// the rows that have any (the flag byte is read once per cell, outside the SIMD loop).
+// Cost: memory bound, 144 B/node (double) or 72 B/node (float) plus 72/36 B of write-allocate
+// with regular stores, plus 1 flag byte; OpenMP static schedule over rows in round-robin chunks
+// of 4 rows (a bed band is split between the threads), each thread writes only its own rows ->
+// results are bit-identical for any thread count.
 #include "sim/lbm/lattice.hpp"
 
 namespace je::lbm {
@@ -54,6 +56,13 @@ using StreamCollideFn = void (*)(Lattice<T>&, const CollisionParams&);
 // or rates outside (0, 2).
 template <class T>
 StreamCollideFn<T> pick_stream_collide(const CollisionParams& p);
+
+// The same kernels (same bits) writing dst with streaming (non-temporal) stores through a
+// per-thread L1 buffer, for `jeterosion bench`; nullptr where the build has no such stores.
+// The product uses pick_stream_collide: streaming stores did not gain >= 5 % on the development
+// machine (docs/benchmarks.md).
+template <class T>
+StreamCollideFn<T> pick_stream_collide_streaming(const CollisionParams& p);
 
 // Periodic wrap (pre-stream): copies the post-collision src values of the opposite edge into
 // the halo for each periodic axis, corners included when both are periodic. O(perimeter).

@@ -3,9 +3,9 @@
 #
 # Compiles SRC (sim/lbm/collision.cpp) with the flags of its real build (read from
 # compile_commands.json) plus GCC's vectoriser report, finds the loop on the line after the
-# "// VF-CHECK:" marker and checks, for each of the 12 kernel variants (BGK/TRT/MRT x forced/unforced
-# x float/double), that the factor the vectoriser chose equals the natural width of one vector
-# register: 64 / sizeof(T) with AVX-512 (zmm), 32 / sizeof(T) with AVX/AVX2 or
+# "// VF-CHECK:" marker and checks, for each of the 12 kernel variants (BGK/TRT/MRT x
+# forced/unforced x float/double), that the factor the vectoriser chose equals the natural
+# width of one vector register: 64 / sizeof(T) with AVX-512 (zmm), 32 / sizeof(T) with AVX/AVX2 or
 # -mprefer-vector-width=256, 16 / sizeof(T) with SSE2/NEON. A 1-byte type in the loop (a solid
 # flag) makes the factor 64 whatever T is, and the test fails.
 # Inputs: -DCXX=compiler -DCXX_ID=GNU|Clang|... -DBUILD_DIR=... -DSRC=path [-DFILE_KEY=path in
@@ -97,7 +97,9 @@ get_filename_component(_base ${SRC} NAME)
 # ---- the vectoriser's report ----
 set(_report ${CMAKE_CURRENT_BINARY_DIR}/vf_report_${_base}.txt)
 file(REMOVE ${_report})  # GCC appends to an existing report
-execute_process(COMMAND ${_compiler} ${_flags} -fopt-info-vec-all-internals=${_report}
+# -fno-ipa-icf: BGK and TRT unforced compile to the same body and would be folded into one
+# function; unfolded, each variant gets its own report (the factor chosen does not change).
+execute_process(COMMAND ${_compiler} ${_flags} -fno-ipa-icf -fopt-info-vec-all-internals=${_report}
                         -c ${SRC} -o ${CMAKE_CURRENT_BINARY_DIR}/vf_check_${_base}.o
                 WORKING_DIRECTORY ${_dir} RESULT_VARIABLE _rc ERROR_VARIABLE _err)
 if(NOT _rc EQUAL 0)
@@ -146,6 +148,7 @@ if(_bad)
   string(REPLACE ";" "\n  " _bad "${_bad}")
   message(FATAL_ERROR "bulk loop ${_base}:${_loop} not at the natural width:\n  ${_bad}")
 endif()
+# 6 variants per precision (the loop's function is kept out of line: one copy per variant).
 if(NOT _ok_d EQUAL 6 OR NOT _ok_f EQUAL 6)
   message(FATAL_ERROR "expected 6 double and 6 float variants vectorised at ${_base}:${_loop}, "
                       "found ${_ok_d} and ${_ok_f} (report: ${_report})")

@@ -310,8 +310,18 @@ void check_solid_fixup(Collision m, bool forced) {
   for (int y = 0; y < ny; ++y)
     for (int x = 0; x < nx; ++x)
       if (solid(x, y)) with.flags()[with.idx(x, y)] = kSolid;
+  Lattice<T> streamed(nx, ny);  // the streaming-store variant, same flags
+  fill_perturbed(streamed);
+  for (std::size_t c = 0; c < with.cells_with_halo(); ++c) streamed.flags()[c] = with.flags()[c];
   fn(with, p);
   fn(without, p);
+  long bad_nt = 0;
+  if (auto nt = pick_stream_collide_streaming<T>(p)) {
+    nt(streamed, p);
+    for (int q = 0; q < kQ; ++q)
+      bad_nt += std::memcmp(streamed.dst(q), with.dst(q), with.cells_with_halo() * sizeof(T)) != 0;
+  }
+  CHECK(bad_nt == 0);
   long bad_fluid = 0, bad_solid = 0;
   for (int y = 0; y < ny; ++y)
     for (int x = 0; x < nx; ++x) {
@@ -339,7 +349,8 @@ TEST_CASE("Solid cells are streamed only; fluid cells get the same bits as witho
           "[unit]") {
   // The bulk loop computes every cell as fluid and a fix-up pass stores the pulled values into
   // solid cells (rows with solids only). Pass: every solid slot equals its pulled source value
-  // and every fluid slot equals the all-fluid run's value, bit for bit, for all 12 variants.
+  // and every fluid slot equals the all-fluid run's value, bit for bit, for all 12 variants; the
+  // streaming-store variant writes the same bits everywhere.
   for (Collision m : {Collision::Bgk, Collision::Trt, Collision::Mrt})
     for (bool forced : {false, true}) {
       check_solid_fixup<double>(m, forced);
