@@ -46,7 +46,8 @@ int subcycles(double dt_lbm, double dt_critical, int cap = 0);
 template <class T>
 class CoupledStepper {
  public:
-  explicit CoupledStepper(WallScheme scheme) : fill_(pick_wall_fill<T>(scheme)) {}
+  explicit CoupledStepper(WallScheme scheme)
+      : fill_(pick_wall_fill<T>(scheme)), grain_fill_(pick_grain_fill<T>(scheme)) {}
 
   WallFillFn<T> wall_fill() const { return fill_; }
 
@@ -60,7 +61,8 @@ class CoupledStepper {
   // its positions and the two-cycle mean velocity (grains.wall_motion()).
   void links(lbm::Lattice<T>& lat, MovingGrains<T>& grains, const BodyMotion& motion,
              BodyForces& forces) const {
-    fill_(lat, grains.links(), grains.wall_motion(motion), forces);
+    grain_fill_(lat, grains.grid(), grains.grain_links(), grains.n_links(),
+                grains.wall_motion(motion), forces);
     grains.take_bookkeeping(forces);
   }
   // Stage 5.
@@ -85,6 +87,7 @@ class CoupledStepper {
 
  private:
   WallFillFn<T> fill_;
+  GrainFillFn<T> grain_fill_;
 };
 
 }  // namespace je::coupling

@@ -25,6 +25,26 @@ struct Link {
   bool second_fluid;   // x_f - c_q is a fluid cell (Bouzidi q < 1/2 branch may use it)
 };
 
+// A moving grain's link compiled for the per-step fill (MovingGrains builds them when a grain
+// is (re)linked; fill_grains() in wall_fill.hpp reads them): the Bouzidi branch and its second
+// source are decided once, so the per-step fill has no branch on the geometry and no index
+// arithmetic (the general Link needs a division for the lever arm and two data-dependent
+// branches per link).
+//   kind 0: simple bounce-back (Bouzidi q < 1/2 without a fluid second node): g = f*_q(x_f)
+//   kind 1: Bouzidi q >= 1/2, second source f*_qbar(x_f)
+//   kind 2: Bouzidi q <  1/2, second source f*_q(x_f - c_q)
+// Cost: 20 B per link, as Link.
+struct GrainLink {
+  std::uint32_t cell;   // fluid cell x_f (Lattice idx, with halo)
+  std::uint32_t cell2;  // cell of the second source (x_f - c_q for kind 2, else x_f)
+  std::uint16_t x, y;   // x_f column and row (without halo), for the lever arm
+  float delta;          // q in (0,1], as Link::delta
+  std::uint8_t q;       // direction from x_f into the solid
+  std::uint8_t q2;      // population of the second source (q for kinds 0 and 2, opp q for 1)
+  std::uint8_t kind;    // 0, 1, 2 (above)
+  bool second_fluid;    // x_f - c_q is fluid (as Link; kept for links() and the tests)
+};
+
 // Links grouped by body: links of body b are links[body_begin[b], body_begin[b+1]).
 struct LinkSet {
   Grid grid;

@@ -19,10 +19,11 @@ namespace {
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 constexpr std::uint32_t kReleasing = kNone - 1;
 constexpr std::size_t kMaxWarnings = 100;
-// Above this many grains to rebuild in one update the per-grain passes run in parallel; below,
-// an OpenMP fork/join (which on a loaded machine can cost a scheduler time slice, ms) is far
-// more than the work (~1-3 us per grain).
-constexpr std::size_t kParallelGrains = 1024;
+// Above this many grains to rebuild in one update (a re-fractioned grain counts a quarter) the
+// per-grain passes run in parallel; below, an OpenMP fork/join (~5-10 us on a quiet machine, up
+// to a scheduler time slice on a loaded one) is more than the work (~2-5 us per rebuilt grain,
+// ~0.5-1 us per re-fractioned one).
+constexpr std::size_t kParallelGrains = 64;
 constexpr std::uint8_t kDirtyNow = 1, kDirtyCover = 2;
 
 inline double feq(int i, double rho, double ux, double uy) {
@@ -114,6 +115,11 @@ void MovingGrains<T>::initialise(lbm::Lattice<T>& lat, const BodyMotion& m) {
   built_y_.assign(n, 0.0);
   built_r_.assign(n, 0.0);
   margin_.assign(n, 0.0);
+  link_x_.assign(n, 0.0);
+  link_y_.assign(n, 0.0);
+  mark_.assign(n, 0);
+  relink_.clear();
+  relink_.reserve(n);
   pending_.resize(n);
   prev_x_ = m.x;
   prev_y_ = m.y;
@@ -223,10 +229,36 @@ void MovingGrains<T>::links_of(std::size_t b, const BodyMotion& m, const std::ui
       double d = circle_link_fraction(g.image_dx(fx + 0.5 - X), g.image_dy(fy + 0.5 - Y), q, 0.0,
                                       0.0, r);
       if (!(d > 0)) d = 1.0;  // grazing link at round-off
-      out.push_back(Link{std::uint32_t(c), std::uint8_t(q), float(std::min(d, 1.0)),
-                         std::uint32_t(b), second});
+      const float df = float(std::min(d, 1.0));
+      // Bouzidi branch decided once (link.hpp, GrainLink); same test as the general fill's
+      const std::uint8_t kind = double(df) < 0.5 ? (second ? 2 : 0) : 1;
+      const std::uint32_t c2 = kind == 2 ? std::uint32_t(long(c) - g.offset(q)) : std::uint32_t(c);
+      out.push_back(GrainLink{std::uint32_t(c), c2, std::uint16_t(fx), std::uint16_t(fy), df,
+                              std::uint8_t(q), std::uint8_t(kind == 1 ? lbm::kOpp[q] : q), kind,
+                              second});
     }
   }
+}
+
+// Grain b moved beyond the relink tolerance but not enough to change its cover (nor did any
+// cell near it change): the same links (x_f, q), new wall fractions and Bouzidi branches at the
+// new position. Writes only grain b's links.
+template <class T>
+void MovingGrains<T>::relink_of(std::size_t b, const BodyMotion& m) {
+  const Grid& g = grid_;
+  const double X = m.x[b], Y = m.y[b], r = m.r[b];
+  for (GrainLink& l : grain_links_[b]) {
+    const int q = l.q;
+    double d = circle_link_fraction(g.image_dx(l.x + 0.5 - X), g.image_dy(l.y + 0.5 - Y), q, 0.0,
+                                    0.0, r);
+    if (!(d > 0)) d = 1.0;  // grazing link at round-off
+    l.delta = float(std::min(d, 1.0));
+    l.kind = double(l.delta) < 0.5 ? (l.second_fluid ? 2 : 0) : 1;
+    l.cell2 = l.kind == 2 ? std::uint32_t(long(l.cell) - g.offset(q)) : l.cell;
+    l.q2 = std::uint8_t(l.kind == 1 ? lbm::kOpp[q] : q);
+  }
+  link_x_[b] = X;
+  link_y_[b] = Y;
 }
 
 // A cell changed state (or owner): the links of every grain owning a cell within 2 cells
@@ -253,9 +285,13 @@ void MovingGrains<T>::rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool fi
   for (int i = 0; i < kQ; ++i) src[i] = lat.src(i);
   const std::size_t n = m.size();
 
-  // 0. Which grains: moved beyond the tolerance (or enough to change the cover), radius
-  //    changed, or a neighbour changed a cell near them in the last update.
+  // 0. Which grains: cover (and links) rebuilt where a cell centre may have crossed the circle
+  //    (moved at least the margin since the cover was built), the radius changed, or a
+  //    neighbour changed a cell near them in the last update; links only re-fractioned
+  //    (relink_of) where the grain moved beyond the relink tolerance since its links were
+  //    computed but its cover cannot have changed.
   todo_.clear();
+  relink_.clear();
   const double tol2 = opt_.relink_tolerance * opt_.relink_tolerance;
   for (std::size_t b = 0; b < n; ++b) {
     const std::uint8_t was = dirty_[b];
@@ -264,14 +300,19 @@ void MovingGrains<T>::rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool fi
     if (!need) {
       const double ddx = g.image_dx(m.x[b] - built_x_[b]), ddy = g.image_dy(m.y[b] - built_y_[b]);
       const double d2 = ddx * ddx + ddy * ddy;
-      need = !(d2 <= tol2) || (d2 > 0 && d2 >= margin_[b] * margin_[b]);
+      need = !(d2 <= 0) && !(d2 < margin_[b] * margin_[b]);  // also NaN
     }
-    if (need) todo_.push_back(std::uint32_t(b));
+    if (need) {
+      todo_.push_back(std::uint32_t(b));
+      continue;
+    }
+    const double ddx = g.image_dx(m.x[b] - link_x_[b]), ddy = g.image_dy(m.y[b] - link_y_[b]);
+    if (!(ddx * ddx + ddy * ddy <= tol2)) relink_.push_back(std::uint32_t(b));
   }
   const long nt = long(todo_.size());
 
   // 1. New cover per grain to rebuild (parallel only for many grains; per-grain buffers).
-#pragma omp parallel for schedule(dynamic, 16) if (todo_.size() > kParallelGrains)
+#pragma omp parallel for schedule(dynamic, 8) if (todo_.size() > kParallelGrains)
   for (long k = 0; k < nt; ++k) {
     const std::uint32_t b = todo_[k];
     clipped_[b] = cover_of(b, m, flags);
@@ -284,6 +325,7 @@ void MovingGrains<T>::rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool fi
   released_.clear();
   for (const std::uint32_t b : todo_) {
     const auto& now = scratch_[b];
+    if (now == covered_[b]) continue;  // same cells: nothing released, nothing covered (3.)
     for (std::uint32_t c : covered_[b]) {
       if (std::binary_search(now.begin(), now.end(), c)) continue;
       if (owner_[c] != b) continue;
@@ -296,6 +338,7 @@ void MovingGrains<T>::rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool fi
   // 3. Covers (serial): fluid cells entering a grain give it their momentum (Aidun 1998).
   for (const std::uint32_t b : todo_) {
     auto& now = scratch_[b];
+    if (now == covered_[b]) continue;  // all its cells are already its own
     std::size_t kept = 0;
     for (std::uint32_t c : now) {
       if (owner_[c] == b) { now[kept++] = c; continue; }
@@ -381,30 +424,48 @@ void MovingGrains<T>::rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool fi
         dirty_[b] = 0;
       }
     }
-  rebuilt_ = todo_.size();
   const long nl = long(todo_.size());
-#pragma omp parallel for schedule(dynamic, 16) if (todo_.size() > kParallelGrains)
-  for (long k = 0; k < nl; ++k) links_of(todo_[k], m, flags);
-  bool in_place = links_.body_begin.size() == n + 1;
-  for (long k = 0; k < nl && in_place; ++k) {
-    const std::uint32_t b = todo_[k];
-    in_place = grain_links_[b].size() == links_.count(b);
-  }
-  if (in_place) {  // same link counts: overwrite the rebuilt grains' ranges only
+  // relinks of grains whose links are rebuilt anyway are dropped
+  for (long k = 0; k < nl; ++k) mark_[todo_[k]] = 1;
+  std::size_t nr = 0;
+  for (const std::uint32_t b : relink_)
+    if (!mark_[b]) relink_[nr++] = b;
+  relink_.resize(nr);
+  for (long k = 0; k < nl; ++k) mark_[todo_[k]] = 0;
+  rebuilt_ = todo_.size() + relink_.size();
+  const long nrl = long(nr);
+  const bool par = todo_.size() + relink_.size() / 4 > kParallelGrains;
+#pragma omp parallel if (par)
+  {
+#pragma omp for schedule(dynamic, 8) nowait
     for (long k = 0; k < nl; ++k) {
       const std::uint32_t b = todo_[k];
-      std::copy(grain_links_[b].begin(), grain_links_[b].end(),
-                links_.links.begin() + links_.body_begin[b]);
+      links_of(b, m, flags);
+      link_x_[b] = m.x[b];
+      link_y_[b] = m.y[b];
     }
-  } else {
-    links_.links.clear();
-    links_.body_begin.assign(1, 0);
-    for (std::size_t b = 0; b < n; ++b) {
-      links_.links.insert(links_.links.end(), grain_links_[b].begin(), grain_links_[b].end());
-      links_.body_begin.push_back(std::uint32_t(links_.links.size()));
-    }
+#pragma omp for schedule(dynamic, 32)
+    for (long k = 0; k < nrl; ++k) relink_of(relink_[k], m);
   }
+  n_links_ = 0;
+  for (const auto& v : grain_links_) n_links_ += v.size();
+  links_stale_ = true;
   report_edges(m);
+}
+
+template <class T>
+const LinkSet& MovingGrains<T>::links() const {
+  if (!links_stale_) return links_;
+  links_.links.clear();
+  links_.body_begin.assign(1, 0);
+  for (const auto& v : grain_links_) {
+    for (const GrainLink& l : v)
+      links_.links.push_back(
+          Link{l.cell, l.q, l.delta, std::uint32_t(links_.body_begin.size() - 1), l.second_fluid});
+    links_.body_begin.push_back(std::uint32_t(links_.links.size()));
+  }
+  links_stale_ = false;
+  return links_;
 }
 
 template <class T>
@@ -423,12 +484,13 @@ std::size_t MovingGrains<T>::bytes_allocated() const {
   std::size_t b = owner_.capacity() * sizeof(std::uint32_t);
   for (const auto& v : covered_) b += v.capacity() * sizeof(std::uint32_t);
   for (const auto& v : scratch_) b += v.capacity() * sizeof(std::uint32_t);
-  for (const auto& v : grain_links_) b += v.capacity() * sizeof(Link);
+  for (const auto& v : grain_links_) b += v.capacity() * sizeof(GrainLink);
   b += (covered_.capacity() + scratch_.capacity()) * sizeof(std::vector<std::uint32_t>);
-  b += grain_links_.capacity() * sizeof(std::vector<Link>);
+  b += grain_links_.capacity() * sizeof(std::vector<GrainLink>);
   b += clipped_.capacity() + warned_.capacity() + dirty_.capacity() +
-       todo_.capacity() * sizeof(std::uint32_t) + released_.capacity() * sizeof(Released);
-  for (const auto* v : {&built_x_, &built_y_, &built_r_, &margin_, &prev_x_, &prev_y_, &last_ux_,
+       (todo_.capacity() + relink_.capacity()) * sizeof(std::uint32_t) + mark_.capacity() +
+       released_.capacity() * sizeof(Released);
+  for (const auto* v : {&built_x_, &built_y_, &built_r_, &margin_, &link_x_, &link_y_, &prev_x_, &prev_y_, &last_ux_,
                         &last_uy_, &last_omega_, &prev_ux_, &prev_uy_, &prev_omega_})
     b += v->capacity() * sizeof(double);
   b += wall_.bytes_allocated() + pending_.bytes_allocated() + links_.bytes_allocated();

@@ -74,7 +74,13 @@ class MovingGrains {
   // Cover/uncover, refill, bookkeeping, links for the new positions (end of the DEM cycle).
   void update(lbm::Lattice<T>& lat, const BodyMotion& motion);
 
-  const LinkSet& links() const { return links_; }
+  // The links of all grains as one LinkSet (built on request from the per-grain lists, for
+  // diagnostics and tests; the step's fill reads grain_links()).
+  const LinkSet& links() const;
+  // Per grain, its compiled links (link.hpp, GrainLink), and their total count.
+  const std::vector<std::vector<GrainLink>>& grain_links() const { return grain_links_; }
+  std::size_t n_links() const { return n_links_; }
+  const Grid& grid() const { return grid_; }
   // The motion the links see: positions and radii of `m` (the motion last passed to update()
   // or initialise()), velocities (m + velocities of the cycle before) / 2; see above.
   const BodyMotion& wall_motion(const BodyMotion& m);
@@ -91,6 +97,7 @@ class MovingGrains {
   void rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool first);
   bool cover_of(std::size_t b, const BodyMotion& m, const std::uint8_t* flags);
   void links_of(std::size_t b, const BodyMotion& m, const std::uint8_t* flags);
+  void relink_of(std::size_t b, const BodyMotion& m);
   void mark_neighbours_dirty(std::uint32_t cell);
   void guard(const BodyMotion& m) const;
   void report_edges(const BodyMotion& m);
@@ -100,11 +107,14 @@ class MovingGrains {
   std::vector<std::uint32_t> owner_;                   // per cell (with halo)
   std::vector<std::vector<std::uint32_t>> covered_;    // per grain, sorted cell indices
   std::vector<std::vector<std::uint32_t>> scratch_;    // per grain, new cover
-  std::vector<std::vector<Link>> grain_links_;         // per grain
+  std::vector<std::vector<GrainLink>> grain_links_;    // per grain
   std::vector<std::uint8_t> clipped_, warned_;
   std::vector<std::uint8_t> dirty_;                    // 1: rebuild links now, 2: cover next step
   std::vector<std::uint32_t> todo_;                    // grains rebuilt this update
-  std::vector<double> built_x_, built_y_, built_r_, margin_;  // state at the last rebuild
+  std::vector<std::uint32_t> relink_;                  // grains only re-fractioned (relink_of)
+  std::vector<std::uint8_t> mark_;                     // scratch flag per grain (always 0 between uses)
+  std::vector<double> built_x_, built_y_, built_r_, margin_;  // cover state at the last rebuild
+  std::vector<double> link_x_, link_y_;                // position of the last link fractions
   struct Released { std::uint32_t cell, grain; };
   std::vector<Released> released_;
   std::vector<double> prev_x_, prev_y_;
@@ -112,7 +122,9 @@ class MovingGrains {
   std::vector<double> prev_ux_, prev_uy_, prev_omega_;  // ... and to the one before
   BodyMotion wall_;                                     // wall_motion() buffer
   BodyForces pending_;
-  LinkSet links_;
+  std::size_t n_links_ = 0;
+  mutable LinkSet links_;  // links(): built on request
+  mutable bool links_stale_ = true;
   std::vector<std::string> warnings_;
   std::size_t rebuilt_ = 0;
 };

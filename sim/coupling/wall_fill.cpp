@@ -93,7 +93,91 @@ void fill(lbm::Lattice<T>& lat, const LinkSet& ls, const BodyMotion& m, BodyForc
   }
 }
 
+constexpr long kAhead = 4;
+// Over compiled grain links (wall_fill.hpp, pick_grain_fill). Kind::Simple ignores the kind.
+template <Kind K, class T>
+void fill_grains(lbm::Lattice<T>& lat, const Grid& g, const std::vector<std::vector<GrainLink>>& gl,
+                 std::size_t n_links, const BodyMotion& m, BodyForces& out) {
+  ensure(g.nx == lat.nx() && g.ny == lat.ny(), "grain fill: grid differs from lattice");
+  ensure(m.size() == gl.size(), "grain fill: BodyMotion size differs from the grain count");
+  if (out.size() != gl.size()) out.resize(gl.size());
+  T* src[lbm::kQ];
+  for (int q = 0; q < lbm::kQ; ++q) src[q] = lat.src(q);
+  long off[lbm::kQ];
+  for (int q = 0; q < lbm::kQ; ++q) off[q] = g.offset(q);
+  const long nb = long(gl.size());
+#pragma omp parallel for schedule(dynamic, 16) if (n_links > 4096)
+  for (long b = 0; b < nb; ++b) {
+    const double X = m.x[b], Y = m.y[b], U = m.ux[b], V = m.uy[b], W = m.omega[b];
+    double fx = 0, fy = 0, tz = 0;
+    double sum_f = 0, sum_w = 0, cwx = 0, cwy = 0, cwt = 0;  // as in fill() above
+    const GrainLink* L = gl[b].data();
+    const std::size_t n = gl[b].size();
+    if (b + kAhead < nb) {  // prefetch (see above)
+      for (const GrainLink& l : gl[b + kAhead]) {
+        __builtin_prefetch(src[l.q] + l.cell, 0);
+        __builtin_prefetch(src[l.q2] + l.cell2, 0);
+        __builtin_prefetch(src[kOpp[l.q]] + l.cell + off[l.q], 1);
+      }
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      const GrainLink& l = L[k];
+      const int q = l.q;
+      const double ex = kCx[q], ey = kCy[q], w6 = 6.0 * kW[q];
+      const double d = l.delta;
+      const double rx = g.image_dx(double(l.x) + 0.5 + d * ex - X);
+      const double ry = g.image_dy(double(l.y) + 0.5 + d * ey - Y);
+      const double uwx = U - W * ry, uwy = V + W * rx;
+      const double cu = ex * uwx + ey * uwy;
+      const double fi = src[q][l.cell];
+      double val;
+      if constexpr (K == Kind::Simple) {
+        val = fi - w6 * cu;
+      } else {
+        // Bouzidi 2001 (Eqs. 5a/5b) as bounce() above: g = a f*_q + b f2 - c (c_q.u_w)
+        const double f2 = src[l.q2][l.cell2];
+        const double d2 = 2.0 * d, inv = 1.0 / d2;
+        const bool k1 = l.kind == 1, k2 = l.kind == 2;
+        const double a = k1 ? inv : (k2 ? d2 : 1.0);
+        const double bb = k1 ? (d2 - 1.0) * inv : (k2 ? 1.0 - d2 : 0.0);
+        const double c = k1 ? w6 * inv : w6;
+        val = a * fi + bb * f2 - c * cu;
+      }
+      const T tv = T(val);
+      src[kOpp[q]][l.cell + off[q]] = tv;
+      // Wen 2014 less the reference-pressure share (as in fill() above)
+      const double fb = double(tv);
+      const double w2 = 2.0 * kW[q];
+      const double fsum = fi + fb - w2;
+      const double dfx = ex * fsum - uwx * (fi - fb);
+      const double dfy = ey * fsum - uwy * (fi - fb);
+      fx += dfx;
+      fy += dfy;
+      tz += rx * dfy - ry * dfx;
+      sum_f += fsum;
+      sum_w += w2;
+      cwx += w2 * ex;
+      cwy += w2 * ey;
+      cwt += w2 * (rx * ey - ry * ex);
+    }
+    if (sum_w > 0) {  // moving grains: always the local reference density (link.hpp)
+      const double drho = sum_f / sum_w;
+      fx -= drho * cwx;
+      fy -= drho * cwy;
+      tz -= drho * cwt;
+    }
+    out.fx[b] = fx;
+    out.fy[b] = fy;
+    out.tz[b] = tz;
+  }
+}
+
 }  // namespace
+
+template <class T>
+GrainFillFn<T> pick_grain_fill(WallScheme s) {
+  return s == WallScheme::Bouzidi ? &fill_grains<Kind::Bouzidi, T> : &fill_grains<Kind::Simple, T>;
+}
 
 template <class T>
 void fill_bouzidi(lbm::Lattice<T>& lat, const LinkSet& ls, const BodyMotion& m, BodyForces& out) {
@@ -116,5 +200,7 @@ template void fill_simple<float>(lbm::Lattice<float>&, const LinkSet&, const Bod
 template void fill_simple<double>(lbm::Lattice<double>&, const LinkSet&, const BodyMotion&, BodyForces&);
 template WallFillFn<float> pick_wall_fill<float>(WallScheme);
 template WallFillFn<double> pick_wall_fill<double>(WallScheme);
+template GrainFillFn<float> pick_grain_fill<float>(WallScheme);
+template GrainFillFn<double> pick_grain_fill<double>(WallScheme);
 
 }  // namespace je::coupling

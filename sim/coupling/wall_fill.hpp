@@ -44,6 +44,8 @@
 // slots are disjoint, so any thread count gives identical bits.
 // Cost: one pass over the links, ~5 loads + 1 store of T per link, no allocation. Threads only
 // above 4096 links: an OpenMP region costs more than a few hundred links on a loaded machine.
+#include <vector>
+
 #include "sim/coupling/body_motion.hpp"
 #include "sim/coupling/link.hpp"
 #include "sim/lbm/lattice.hpp"
@@ -66,5 +68,20 @@ void fill_simple(lbm::Lattice<T>& lat, const LinkSet& links, const BodyMotion& m
 // Chosen once per scene (no per-link test of a run-time option).
 template <class T>
 WallFillFn<T> pick_wall_fill(WallScheme scheme);
+
+// The same fill and momentum exchange over moving grains' compiled links (link.hpp,
+// GrainLink; links[b] are grain b's, built by MovingGrains). Same formulas as above, with the
+// Bouzidi branch chosen by the link's kind instead of a test on delta, and the coefficients
+// written with one division per link (1/(2q) times f*_i instead of f*_i / (2q)): ghosts and
+// forces equal those of fill_bouzidi over the same links to round-off (tested), summed in the
+// same link order. Per link: 3 loads + 1 store of T, no branch, ~40 flops.
+// Threads above `n_links` > 4096 (OpenMP over grains, each grain summed by one thread).
+template <class T>
+using GrainFillFn = void (*)(lbm::Lattice<T>& lat, const Grid& grid,
+                             const std::vector<std::vector<GrainLink>>& links,
+                             std::size_t n_links, const BodyMotion& motion, BodyForces& out);
+
+template <class T>
+GrainFillFn<T> pick_grain_fill(WallScheme scheme);
 
 }  // namespace je::coupling
