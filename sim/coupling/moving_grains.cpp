@@ -118,6 +118,9 @@ void MovingGrains<T>::initialise(lbm::Lattice<T>& lat, const BodyMotion& m) {
   link_x_.assign(n, 0.0);
   link_y_.assign(n, 0.0);
   mark_.assign(n, 0);
+  same_.assign(n, 0);
+  full_.clear();
+  full_.reserve(n);
   relink_.clear();
   relink_.reserve(n);
   pending_.resize(n);
@@ -325,7 +328,8 @@ void MovingGrains<T>::rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool fi
   released_.clear();
   for (const std::uint32_t b : todo_) {
     const auto& now = scratch_[b];
-    if (now == covered_[b]) continue;  // same cells: nothing released, nothing covered (3.)
+    same_[b] = now == covered_[b];
+    if (same_[b]) continue;  // same cells: nothing released, nothing covered (3.)
     for (std::uint32_t c : covered_[b]) {
       if (std::binary_search(now.begin(), now.end(), c)) continue;
       if (owner_[c] != b) continue;
@@ -338,7 +342,7 @@ void MovingGrains<T>::rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool fi
   // 3. Covers (serial): fluid cells entering a grain give it their momentum (Aidun 1998).
   for (const std::uint32_t b : todo_) {
     auto& now = scratch_[b];
-    if (now == covered_[b]) continue;  // all its cells are already its own
+    if (same_[b]) continue;  // all its cells are already its own
     std::size_t kept = 0;
     for (std::uint32_t c : now) {
       if (owner_[c] == b) { now[kept++] = c; continue; }
@@ -410,36 +414,53 @@ void MovingGrains<T>::rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool fi
   for (const Released& rel : released_)
     if (owner_[rel.cell] == kReleasing) owner_[rel.cell] = kNone;
 
-  // 5. Links of the rebuilt grains and of those next to a changed cell (parallel only for
-  //    many grains; read-only on flags/owner), then flattened in grain order if any changed.
-  //    A grain marked only by a neighbour recomputes its cover next update (a cell released
-  //    inside its circle by another grain is then taken over).
+  // 5. Links: rebuilt (links_of) for the grains whose cover changed and for those next to a
+  //    changed cell; re-fractioned only (relink_of) for the grains whose cover was recomputed
+  //    but came out the same (the margin is a lower bound, so most recomputed covers do) and
+  //    for those of step 0 that moved beyond the tolerance. Parallel only for many grains
+  //    (per-grain buffers; read-only on flags/owner). A grain marked only by a neighbour
+  //    recomputes its cover next update (a cell released inside its circle by another grain is
+  //    then taken over).
   // todo_[0, nt): the grains of step 0, in grain order (sorted).
+  full_.clear();
+  for (long k = 0; k < nt; ++k) {
+    const std::uint32_t b = todo_[k];
+    mark_[b] = 1;  // recomputed cover
+    if (first || !same_[b]) {
+      full_.push_back(b);
+      mark_[b] = 2;  // links rebuilt
+    }
+  }
   for (std::size_t b = 0; b < n; ++b)
     if (dirty_[b] & kDirtyNow) {
-      if (!std::binary_search(todo_.begin(), todo_.begin() + nt, std::uint32_t(b))) {
-        todo_.push_back(std::uint32_t(b));
+      if (!mark_[b]) {
         dirty_[b] = kDirtyCover;
       } else {
         dirty_[b] = 0;
       }
+      if (mark_[b] != 2) {
+        full_.push_back(std::uint32_t(b));
+        mark_[b] = 2;
+      }
     }
-  const long nl = long(todo_.size());
-  // relinks of grains whose links are rebuilt anyway are dropped
-  for (long k = 0; k < nl; ++k) mark_[todo_[k]] = 1;
+  for (long k = 0; k < nt; ++k) {
+    const std::uint32_t b = todo_[k];
+    if (mark_[b] == 1) relink_.push_back(b);  // same cover, no changed cell near it
+  }
   std::size_t nr = 0;
-  for (const std::uint32_t b : relink_)
-    if (!mark_[b]) relink_[nr++] = b;
+  for (const std::uint32_t b : relink_)  // relinks of grains whose links are rebuilt: dropped
+    if (mark_[b] != 2) relink_[nr++] = b;
   relink_.resize(nr);
-  for (long k = 0; k < nl; ++k) mark_[todo_[k]] = 0;
-  rebuilt_ = todo_.size() + relink_.size();
-  const long nrl = long(nr);
-  const bool par = todo_.size() + relink_.size() / 4 > kParallelGrains;
+  for (const std::uint32_t b : todo_) mark_[b] = same_[b] = 0;
+  for (const std::uint32_t b : full_) mark_[b] = 0;
+  const long nl = long(full_.size()), nrl = long(nr);
+  rebuilt_ = full_.size() + relink_.size();
+  const bool par = full_.size() + relink_.size() / 4 > kParallelGrains;
 #pragma omp parallel if (par)
   {
 #pragma omp for schedule(dynamic, 8) nowait
     for (long k = 0; k < nl; ++k) {
-      const std::uint32_t b = todo_[k];
+      const std::uint32_t b = full_[k];
       links_of(b, m, flags);
       link_x_[b] = m.x[b];
       link_y_[b] = m.y[b];
@@ -488,7 +509,8 @@ std::size_t MovingGrains<T>::bytes_allocated() const {
   b += (covered_.capacity() + scratch_.capacity()) * sizeof(std::vector<std::uint32_t>);
   b += grain_links_.capacity() * sizeof(std::vector<GrainLink>);
   b += clipped_.capacity() + warned_.capacity() + dirty_.capacity() +
-       (todo_.capacity() + relink_.capacity()) * sizeof(std::uint32_t) + mark_.capacity() +
+       (todo_.capacity() + relink_.capacity() + full_.capacity()) * sizeof(std::uint32_t) +
+       mark_.capacity() + same_.capacity() +
        released_.capacity() * sizeof(Released);
   for (const auto* v : {&built_x_, &built_y_, &built_r_, &margin_, &link_x_, &link_y_, &prev_x_, &prev_y_, &last_ux_,
                         &last_uy_, &last_omega_, &prev_ux_, &prev_uy_, &prev_omega_})

@@ -112,7 +112,8 @@ class MovingGrains {
   std::vector<std::uint8_t> dirty_;                    // 1: rebuild links now, 2: cover next step
   std::vector<std::uint32_t> todo_;                    // grains rebuilt this update
   std::vector<std::uint32_t> relink_;                  // grains only re-fractioned (relink_of)
-  std::vector<std::uint8_t> mark_;                     // scratch flag per grain (always 0 between uses)
+  std::vector<std::uint32_t> full_;                    // grains whose links are rebuilt
+  std::vector<std::uint8_t> mark_, same_;              // scratch per grain (0 between updates)
   std::vector<double> built_x_, built_y_, built_r_, margin_;  // cover state at the last rebuild
   std::vector<double> link_x_, link_y_;                // position of the last link fractions
   struct Released { std::uint32_t cell, grain; };
