@@ -12,18 +12,6 @@ using lbm::kCx;
 using lbm::kCy;
 using lbm::kQ;
 
-double circle_link_fraction(double xf, double yf, int q, double cx, double cy, double r) {
-  const double ex = kCx[q], ey = kCy[q];
-  const double px = xf - cx, py = yf - cy;
-  const double a = ex * ex + ey * ey;
-  const double b = ex * px + ey * py;
-  const double c = px * px + py * py - r * r;
-  const double disc = b * b - a * c;
-  if (c <= 0 || disc < 0) return -1;  // starts inside (not a fluid->solid link) or misses
-  const double t0 = (-b - std::sqrt(disc)) / a;  // entry point
-  return (t0 > 0 && t0 <= 1) ? t0 : -1;
-}
-
 Shape disk_shape(double cx, double cy, double r) {
   Shape s;
   s.box = {int(std::floor(cx - r - 0.5)), int(std::ceil(cx + r - 0.5)),

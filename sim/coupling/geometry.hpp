@@ -12,6 +12,7 @@
 // fine there; moving grains use MovingGrains instead).
 // Cells outside a closed domain edge are skipped (the domain boundary owns those ghost slots);
 // along a periodic axis shapes wrap. Where two shapes overlap, the first one owns the cell.
+#include <cmath>
 #include <functional>
 #include <span>
 #include <string>
@@ -23,7 +24,18 @@
 namespace je::coupling {
 
 // Smallest t in (0,1] with |(xf, yf) + t c_q - (cx, cy)| = r; -1 if the link does not cross.
-double circle_link_fraction(double xf, double yf, int q, double cx, double cy, double r);
+// Inline: the moving grains evaluate it for every link they (re)build (~100 per grain).
+inline double circle_link_fraction(double xf, double yf, int q, double cx, double cy, double r) {
+  const double ex = lbm::kCx[q], ey = lbm::kCy[q];
+  const double px = xf - cx, py = yf - cy;
+  const double a = ex * ex + ey * ey;
+  const double b = ex * px + ey * py;
+  const double c = px * px + py * py - r * r;
+  const double disc = b * b - a * c;
+  if (c <= 0 || disc < 0) return -1;  // starts inside (not a fluid->solid link) or misses
+  const double t0 = (-b - std::sqrt(disc)) / a;  // entry point
+  return (t0 > 0 && t0 <= 1) ? t0 : -1;
+}
 
 struct Box {  // lattice coordinates, inclusive cell range of candidate solid cells (unwrapped)
   int x0 = 0, x1 = -1, y0 = 0, y1 = -1;

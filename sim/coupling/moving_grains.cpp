@@ -24,7 +24,9 @@ constexpr std::size_t kMaxWarnings = 100;
 // to a scheduler time slice on a loaded one) is more than the work (~2-5 us per rebuilt grain,
 // ~0.5-1 us per re-fractioned one).
 constexpr std::size_t kParallelGrains = 64;
-constexpr std::uint8_t kDirtyNow = 1, kDirtyCover = 2;
+// dirty_ bits: links now; cover at the next update; (while marking) a cell released inside the
+// grain's circle, which it may take over, so its cover is recomputed at the next update.
+constexpr std::uint8_t kDirtyNow = 1, kDirtyCover = 2, kReleasedInside = 4;
 
 inline double feq(int i, double rho, double ux, double uy) {
   const double cu = kCx[i] * ux + kCy[i] * uy;
@@ -265,9 +267,11 @@ void MovingGrains<T>::relink_of(std::size_t b, const BodyMotion& m) {
 }
 
 // A cell changed state (or owner): the links of every grain owning a cell within 2 cells
-// (fluid node at distance 1, Bouzidi second node at distance 2) must be rebuilt.
+// (fluid node at distance 1, Bouzidi second node at distance 2) must be rebuilt. A released
+// cell whose centre lies inside such a grain's circle also gets that grain's cover recomputed
+// at the next update (it takes the cell over then); any other neighbour keeps its cover.
 template <class T>
-void MovingGrains<T>::mark_neighbours_dirty(std::uint32_t cell) {
+void MovingGrains<T>::mark_neighbours_dirty(std::uint32_t cell, bool released, const BodyMotion& m) {
   const Grid& g = grid_;
   const int cx = g.cell_x(cell), cy = g.cell_y(cell);
   const std::uint32_t n = std::uint32_t(dirty_.size());
@@ -276,7 +280,12 @@ void MovingGrains<T>::mark_neighbours_dirty(std::uint32_t cell) {
       int x = cx + dx, y = cy + dy;
       if (!g.wrap(x, y)) continue;
       const std::uint32_t o = owner_[g.idx(x, y)];
-      if (o < n) dirty_[o] |= kDirtyNow;
+      if (o >= n) continue;
+      dirty_[o] |= kDirtyNow;
+      if (released && !(dirty_[o] & kReleasedInside)) {
+        const double px = g.image_dx(cx + 0.5 - m.x[o]), py = g.image_dy(cy + 0.5 - m.y[o]);
+        if (px * px + py * py < m.r[o] * m.r[o]) dirty_[o] |= kReleasedInside;
+      }
     }
 }
 
@@ -338,7 +347,7 @@ void MovingGrains<T>::rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool fi
       released_.push_back({c, b});
     }
   }
-  for (const Released& rel : released_) mark_neighbours_dirty(rel.cell);
+  for (const Released& rel : released_) mark_neighbours_dirty(rel.cell, true, m);
   // 3. Covers (serial): fluid cells entering a grain give it their momentum (Aidun 1998).
   for (const std::uint32_t b : todo_) {
     auto& now = scratch_[b];
@@ -350,7 +359,7 @@ void MovingGrains<T>::rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool fi
         owner_[c] = b;
         flags[c] = lbm::kSolid;
         now[kept++] = c;
-        mark_neighbours_dirty(c);
+        mark_neighbours_dirty(c, false, m);
         continue;
       }
       if (owner_[c] != kNone || flags[c] != lbm::kFluid) continue;  // another grain's cell
@@ -366,7 +375,7 @@ void MovingGrains<T>::rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool fi
       owner_[c] = b;
       flags[c] = lbm::kSolid;
       now[kept++] = c;
-      if (!first) mark_neighbours_dirty(c);
+      if (!first) mark_neighbours_dirty(c, false, m);
     }
     now.resize(kept);
     std::swap(covered_[b], now);
@@ -434,7 +443,7 @@ void MovingGrains<T>::rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool fi
   for (std::size_t b = 0; b < n; ++b)
     if (dirty_[b] & kDirtyNow) {
       if (!mark_[b]) {
-        dirty_[b] = kDirtyCover;
+        dirty_[b] = (dirty_[b] & kReleasedInside) ? kDirtyCover : 0;
       } else {
         dirty_[b] = 0;
       }

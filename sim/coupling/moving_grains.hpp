@@ -98,7 +98,7 @@ class MovingGrains {
   bool cover_of(std::size_t b, const BodyMotion& m, const std::uint8_t* flags);
   void links_of(std::size_t b, const BodyMotion& m, const std::uint8_t* flags);
   void relink_of(std::size_t b, const BodyMotion& m);
-  void mark_neighbours_dirty(std::uint32_t cell);
+  void mark_neighbours_dirty(std::uint32_t cell, bool released, const BodyMotion& m);
   void guard(const BodyMotion& m) const;
   void report_edges(const BodyMotion& m);
 
