@@ -19,11 +19,10 @@ namespace {
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 constexpr std::uint32_t kReleasing = kNone - 1;
 constexpr std::size_t kMaxWarnings = 100;
-// Above this many grains to rebuild in one update (a re-fractioned grain counts a quarter) the
-// per-grain passes run in parallel; below, an OpenMP fork/join (~5-10 us on a quiet machine, up
-// to a scheduler time slice on a loaded one) is more than the work (~2-5 us per rebuilt grain,
-// ~0.5-1 us per re-fractioned one).
-constexpr std::size_t kParallelGrains = 64;
+// Above this many grains to rebuild or re-fraction in one update the per-grain passes run in
+// parallel; below, an OpenMP fork/join (~5-10 us on a quiet machine, up to a scheduler time
+// slice on a loaded one) is not repaid by the work (~1-3 us per grain).
+constexpr std::size_t kParallelGrains = 128;
 // dirty_ bits: links now; cover at the next update; (while marking) a cell released inside the
 // grain's circle, which it may take over, so its cover is recomputed at the next update.
 constexpr std::uint8_t kDirtyNow = 1, kDirtyCover = 2, kReleasedInside = 4;
@@ -464,7 +463,7 @@ void MovingGrains<T>::rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool fi
   for (const std::uint32_t b : full_) mark_[b] = 0;
   const long nl = long(full_.size()), nrl = long(nr);
   rebuilt_ = full_.size() + relink_.size();
-  const bool par = full_.size() + relink_.size() / 4 > kParallelGrains;
+  const bool par = full_.size() + relink_.size() > kParallelGrains;
 #pragma omp parallel if (par)
   {
 #pragma omp for schedule(dynamic, 8) nowait
