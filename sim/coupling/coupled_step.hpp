@@ -22,10 +22,11 @@
 //                            hydrodynamic load HELD CONSTANT (plus gravity_buoyancy(), which the
 //                            fluid does not carry; body_force.hpp).
 //   5. coupling.update_solid_map   new positions: cover (momentum to the grain), uncover
-//                            (refill f^eq(rho_bar, u_w) + f^neq, momentum from the grain), links
-//                            rebuilt in the bounding box of each grain that moved (beyond
-//                            MovingGrainsOptions::relink_tolerance) or whose surroundings
-//                            changed; guard on grain speed. Cost O(cells near moving grains).
+//                            (refill f^eq(rho_bar, u_w) + f^neq, momentum from the grain) where a
+//                            cell centre may have crossed a grain's circle; links rebuilt where
+//                            a cover or a nearby cell changed, re-fractioned where a grain moved
+//                            beyond MovingGrainsOptions::relink_tolerance; guard on grain speed.
+//                            Cost O(links of the grains that moved).
 // Fixed bodies (obstacles, fixed beds) skip stage 5: their links are built once
 // (build_fixed_disks / build_static_links).
 //

@@ -4,12 +4,23 @@
 // Each LBM step (after the DEM sub-steps) update() re-marks the cells of the grains that need it
 // and rebuilds their links, touching only the bounding box of each such grain (never a
 // full-lattice sweep, no allocation once the buffers have grown):
-//  * A grain is rebuilt (cover, refill, bookkeeping, links) when it moved more than
-//    min(relink_tolerance, margin) since its last rebuild (margin: distance of the nearest cell
+//  Work only where a grain's boundary can have crossed a lattice link since the last update:
+//  * Cover (cells, refill, bookkeeping) recomputed when the grain moved at least its margin
+//    since its cover was last computed (margin: lower bound of the distance of the nearest cell
 //    centre to its circle then, so a smaller move cannot change its cover), when its radius
-//    changed, or when a cell within 2 cells of it changed state (its links or their Bouzidi
-//    second node may have changed). A bed at rest costs ~nothing; a moving grain costs
-//    ~(2 r_h + 3)^2 cell tests + 8 x covered cells link tests (~100 links at r_h = 2.5-5).
+//    changed, or when a cell released inside its circle by a neighbour may be taken over. Most
+//    recomputed covers come out the same (the margin is a lower bound): those grains keep their
+//    links and only re-fraction them (below). Cost ~(2 r_h + 3)^2 cell tests.
+//  * Links rebuilt (which (x_f, q), from the cover and the flags) only for grains whose cover
+//    changed or with a cell within 2 cells of them that changed state (fluid node at distance
+//    1, Bouzidi second node at distance 2). Cost 8 x covered cells tests + one wall fraction
+//    per link (~100 links at r_h = 2.5-5).
+//  * Links re-fractioned (same (x_f, q), new wall fractions and Bouzidi branches) when the grain
+//    moved more than relink_tolerance since its links' fractions were computed (fractions are
+//    then off by at most that much). Cost one wall fraction per link.
+//  * The links are kept per grain, compiled for the fill (link.hpp, GrainLink): no flattening
+//    per update; links() builds the flat LinkSet on request (diagnostics, tests).
+//  A bed at rest costs ~nothing (one distance test per grain).
 //  * Owner map (4 B/cell, the only per-cell array here): which grain covers a cell; cells that
 //    are solid with no owner belong to static geometry and are never touched.
 //  * Covered cells (fluid -> solid): Aidun, Lu & Ding 1998 (JFM 373:287) bookkeeping: the
@@ -36,8 +47,9 @@
 //  * Domain edges: cells beyond a closed edge are skipped (the domain boundary owns them), so a
 //    grain overlapping a wall, an inlet or leaving the domain never crashes; it is reported once
 //    in warnings() (inlet segments are given by the caller).
-// Determinism: per-grain work in parallel writes only per-grain buffers; all changes of the
-// shared flags/owner/populations are applied serially in grain order.
+// Determinism: per-grain work in parallel (above 128 grains in one update) writes only per-grain
+// buffers; all changes of the shared flags/owner/populations are applied serially in grain
+// order, so any thread count gives the same bits (tests/coupling/test_grain_fill.cpp).
 #include <cstdint>
 #include <string>
 #include <vector>

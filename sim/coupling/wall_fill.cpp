@@ -93,7 +93,8 @@ void fill(lbm::Lattice<T>& lat, const LinkSet& ls, const BodyMotion& m, BodyForc
   }
 }
 
-constexpr long kAhead = 4;
+// Prefetch distance in grains (wall_fill.hpp: 1, 2 and 4 measured alike, 27 -> 10.5 ns/link).
+constexpr long kAhead = 2;
 // Over compiled grain links (wall_fill.hpp, pick_grain_fill). Kind::Simple ignores the kind.
 template <Kind K, class T>
 void fill_grains(lbm::Lattice<T>& lat, const Grid& g, const std::vector<std::vector<GrainLink>>& gl,

@@ -75,6 +75,11 @@ WallFillFn<T> pick_wall_fill(WallScheme scheme);
 // written with one division per link (1/(2q) times f*_i instead of f*_i / (2q)): ghosts and
 // forces equal those of fill_bouzidi over the same links to round-off (tested), summed in the
 // same link order. Per link: 3 loads + 1 store of T, no branch, ~40 flops.
+// Memory: a grain's links touch ~9 population arrays x ~15 rows, too many streams for the
+// hardware prefetcher, so the loads wait on memory; the populations of the links of the grain
+// two places ahead are prefetched in software. Measured on the paper bed (2,494 grains,
+// 251,784 links, 1 thread, loaded shared machine): 27 ns/link without the prefetch, 10.5 with,
+// 7-8 with the populations in cache (the arithmetic bound).
 // Threads above `n_links` > 4096 (OpenMP over grains, each grain summed by one thread).
 template <class T>
 using GrainFillFn = void (*)(lbm::Lattice<T>& lat, const Grid& grid,
