@@ -22,10 +22,11 @@
 //                            hydrodynamic load HELD CONSTANT (plus gravity_buoyancy(), which the
 //                            fluid does not carry; body_force.hpp).
 //   5. coupling.update_solid_map   new positions: cover (momentum to the grain), uncover
-//                            (refill f^eq(rho_bar, u_w) + f^neq, momentum from the grain), links
-//                            rebuilt in the bounding box of each grain that moved (beyond
-//                            MovingGrainsOptions::relink_tolerance) or whose surroundings
-//                            changed; guard on grain speed. Cost O(cells near moving grains).
+//                            (refill f^eq(rho_bar, u_w) + f^neq, momentum from the grain) where a
+//                            cell centre may have crossed a grain's circle; links rebuilt where
+//                            a cover or a nearby cell changed, re-fractioned where a grain moved
+//                            beyond MovingGrainsOptions::relink_tolerance; guard on grain speed.
+//                            Cost O(links of the grains that moved).
 // Fixed bodies (obstacles, fixed beds) skip stage 5: their links are built once
 // (build_fixed_disks / build_static_links).
 //
@@ -46,7 +47,8 @@ int subcycles(double dt_lbm, double dt_critical, int cap = 0);
 template <class T>
 class CoupledStepper {
  public:
-  explicit CoupledStepper(WallScheme scheme) : fill_(pick_wall_fill<T>(scheme)) {}
+  explicit CoupledStepper(WallScheme scheme)
+      : fill_(pick_wall_fill<T>(scheme)), grain_fill_(pick_grain_fill<T>(scheme)) {}
 
   WallFillFn<T> wall_fill() const { return fill_; }
 
@@ -60,7 +62,8 @@ class CoupledStepper {
   // its positions and the two-cycle mean velocity (grains.wall_motion()).
   void links(lbm::Lattice<T>& lat, MovingGrains<T>& grains, const BodyMotion& motion,
              BodyForces& forces) const {
-    fill_(lat, grains.links(), grains.wall_motion(motion), forces);
+    grain_fill_(lat, grains.grid(), grains.grain_links(), grains.n_links(),
+                grains.wall_motion(motion), forces);
     grains.take_bookkeeping(forces);
   }
   // Stage 5.
@@ -85,6 +88,7 @@ class CoupledStepper {
 
  private:
   WallFillFn<T> fill_;
+  GrainFillFn<T> grain_fill_;
 };
 
 }  // namespace je::coupling

@@ -4,12 +4,23 @@
 // Each LBM step (after the DEM sub-steps) update() re-marks the cells of the grains that need it
 // and rebuilds their links, touching only the bounding box of each such grain (never a
 // full-lattice sweep, no allocation once the buffers have grown):
-//  * A grain is rebuilt (cover, refill, bookkeeping, links) when it moved more than
-//    min(relink_tolerance, margin) since its last rebuild (margin: distance of the nearest cell
+//  Work only where a grain's boundary can have crossed a lattice link since the last update:
+//  * Cover (cells, refill, bookkeeping) recomputed when the grain moved at least its margin
+//    since its cover was last computed (margin: lower bound of the distance of the nearest cell
 //    centre to its circle then, so a smaller move cannot change its cover), when its radius
-//    changed, or when a cell within 2 cells of it changed state (its links or their Bouzidi
-//    second node may have changed). A bed at rest costs ~nothing; a moving grain costs
-//    ~(2 r_h + 3)^2 cell tests + 8 x covered cells link tests (~100 links at r_h = 2.5-5).
+//    changed, or when a cell released inside its circle by a neighbour may be taken over. Most
+//    recomputed covers come out the same (the margin is a lower bound): those grains keep their
+//    links and only re-fraction them (below). Cost ~(2 r_h + 3)^2 cell tests.
+//  * Links rebuilt (which (x_f, q), from the cover and the flags) only for grains whose cover
+//    changed or with a cell within 2 cells of them that changed state (fluid node at distance
+//    1, Bouzidi second node at distance 2). Cost 8 x covered cells tests + one wall fraction
+//    per link (~100 links at r_h = 2.5-5).
+//  * Links re-fractioned (same (x_f, q), new wall fractions and Bouzidi branches) when the grain
+//    moved more than relink_tolerance since its links' fractions were computed (fractions are
+//    then off by at most that much). Cost one wall fraction per link.
+//  * The links are kept per grain, compiled for the fill (link.hpp, GrainLink): no flattening
+//    per update; links() builds the flat LinkSet on request (diagnostics, tests).
+//  A bed at rest costs ~nothing (one distance test per grain).
 //  * Owner map (4 B/cell, the only per-cell array here): which grain covers a cell; cells that
 //    are solid with no owner belong to static geometry and are never touched.
 //  * Covered cells (fluid -> solid): Aidun, Lu & Ding 1998 (JFM 373:287) bookkeeping: the
@@ -36,8 +47,9 @@
 //  * Domain edges: cells beyond a closed edge are skipped (the domain boundary owns them), so a
 //    grain overlapping a wall, an inlet or leaving the domain never crashes; it is reported once
 //    in warnings() (inlet segments are given by the caller).
-// Determinism: per-grain work in parallel writes only per-grain buffers; all changes of the
-// shared flags/owner/populations are applied serially in grain order.
+// Determinism: per-grain work in parallel (above 128 grains in one update) writes only per-grain
+// buffers; all changes of the shared flags/owner/populations are applied serially in grain
+// order, so any thread count gives the same bits (tests/coupling/test_grain_fill.cpp).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -74,7 +86,13 @@ class MovingGrains {
   // Cover/uncover, refill, bookkeeping, links for the new positions (end of the DEM cycle).
   void update(lbm::Lattice<T>& lat, const BodyMotion& motion);
 
-  const LinkSet& links() const { return links_; }
+  // The links of all grains as one LinkSet (built on request from the per-grain lists, for
+  // diagnostics and tests; the step's fill reads grain_links()).
+  const LinkSet& links() const;
+  // Per grain, its compiled links (link.hpp, GrainLink), and their total count.
+  const std::vector<std::vector<GrainLink>>& grain_links() const { return grain_links_; }
+  std::size_t n_links() const { return n_links_; }
+  const Grid& grid() const { return grid_; }
   // The motion the links see: positions and radii of `m` (the motion last passed to update()
   // or initialise()), velocities (m + velocities of the cycle before) / 2; see above.
   const BodyMotion& wall_motion(const BodyMotion& m);
@@ -91,7 +109,8 @@ class MovingGrains {
   void rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool first);
   bool cover_of(std::size_t b, const BodyMotion& m, const std::uint8_t* flags);
   void links_of(std::size_t b, const BodyMotion& m, const std::uint8_t* flags);
-  void mark_neighbours_dirty(std::uint32_t cell);
+  void relink_of(std::size_t b, const BodyMotion& m);
+  void mark_neighbours_dirty(std::uint32_t cell, bool released, const BodyMotion& m);
   void guard(const BodyMotion& m) const;
   void report_edges(const BodyMotion& m);
 
@@ -100,11 +119,15 @@ class MovingGrains {
   std::vector<std::uint32_t> owner_;                   // per cell (with halo)
   std::vector<std::vector<std::uint32_t>> covered_;    // per grain, sorted cell indices
   std::vector<std::vector<std::uint32_t>> scratch_;    // per grain, new cover
-  std::vector<std::vector<Link>> grain_links_;         // per grain
+  std::vector<std::vector<GrainLink>> grain_links_;    // per grain
   std::vector<std::uint8_t> clipped_, warned_;
   std::vector<std::uint8_t> dirty_;                    // 1: rebuild links now, 2: cover next step
   std::vector<std::uint32_t> todo_;                    // grains rebuilt this update
-  std::vector<double> built_x_, built_y_, built_r_, margin_;  // state at the last rebuild
+  std::vector<std::uint32_t> relink_;                  // grains only re-fractioned (relink_of)
+  std::vector<std::uint32_t> full_;                    // grains whose links are rebuilt
+  std::vector<std::uint8_t> mark_, same_;              // scratch per grain (0 between updates)
+  std::vector<double> built_x_, built_y_, built_r_, margin_;  // cover state at the last rebuild
+  std::vector<double> link_x_, link_y_;                // position of the last link fractions
   struct Released { std::uint32_t cell, grain; };
   std::vector<Released> released_;
   std::vector<double> prev_x_, prev_y_;
@@ -112,7 +135,9 @@ class MovingGrains {
   std::vector<double> prev_ux_, prev_uy_, prev_omega_;  // ... and to the one before
   BodyMotion wall_;                                     // wall_motion() buffer
   BodyForces pending_;
-  LinkSet links_;
+  std::size_t n_links_ = 0;
+  mutable LinkSet links_;  // links(): built on request
+  mutable bool links_stale_ = true;
   std::vector<std::string> warnings_;
   std::size_t rebuilt_ = 0;
 };
