@@ -66,11 +66,16 @@ void DomainBoundary<T>::build(int nx, int ny, const SideSpec& sides,
   const int s = nx + 2;
   auto id = [s](int x, int y) { return std::uint32_t((y + 1) * s + (x + 1)); };
 
-  // Kind of side `side` as seen from fluid cell (x, y): an inlet segment overrides the side.
-  auto side_link = [&](int side, int x, int y, int& inlet) {
-    const double along = (side < 2 ? y : x) + 0.5;
+  // Where link (x, y, q) crosses side `side`, as a coordinate along that side: the cell centre
+  // for the link normal to the side, the cell face (centre +- 1/2) for a diagonal link.
+  auto crossing = [](int side, int x, int y, int q) {
+    return side < 2 ? y + 0.5 + 0.5 * kCy[q] : x + 0.5 + 0.5 * kCx[q];
+  };
+  // Kind of side `side` for the link crossing it at `along`: an inlet segment overrides the
+  // side where the link crosses it inside [start, end].
+  auto side_link = [&](int side, double along, int& inlet) {
     for (std::size_t k = 0; k < inlets.size(); ++k)
-      if (inlets[k].side == side && along >= inlets[k].start && along < inlets[k].end) {
+      if (inlets[k].side == side && along >= inlets[k].start && along <= inlets[k].end) {
         inlet = int(k);
         return LinkKind::Inlet;
       }
@@ -98,7 +103,7 @@ void DomainBoundary<T>::build(int nx, int ny, const SideSpec& sides,
         int inlet = -1, side_used = -1;
         for (int c = 0; c < nc; ++c) {
           int k_in = -1;
-          const LinkKind k = side_link(crossed[c], x, y, k_in);
+          const LinkKind k = side_link(crossed[c], crossing(crossed[c], x, y, q), k_in);
           if (int(k) > 0 && (kind == LinkKind::None || (k == LinkKind::Wall) ||
                              (k == LinkKind::Inlet && kind == LinkKind::Outlet))) {
             kind = k;
@@ -114,9 +119,22 @@ void DomainBoundary<T>::build(int nx, int ny, const SideSpec& sides,
           walls_.push_back({from, to, std::uint8_t(q), T(-6.0 * kW[q] * cu)});
         } else if (kind == LinkKind::Inlet) {
           const InletSpec& in = inlets[inlet];
-          const double along = (in.side < 2 ? y : x) + 0.5;
+          // The wall velocity of a moving-wall bounce-back is the one where the link crosses
+          // the wall (Ladd 1994, J. Fluid Mech. 271:285; Bouzidi, Firdaouss & Lallemand 2001,
+          // Phys. Fluids 13:3452): the face for a diagonal link, not the cell centre. With the
+          // centre value the two diagonals of a cell carried the same speed, the profile was a
+          // staircase at the scale of one cell, and at the nozzle lips (where a cell half in the
+          // nozzle sent its diagonals through the wall at full speed) this forced a grid-scale
+          // pressure pattern: 17.8 % -> 9.1 % of 1/2 rho U^2 (MRT), 1.7 % -> 1.0 % (TRT 1/4)
+          // in the free_jet_ci lattice. A crossing exactly on a segment end counts half (the
+          // Poiseuille profile is 0 there anyway). Inflow per unit peak speed is then
+          // 2/3 sum prof(centres) + 1/6 sum prof(faces): Simpson's rule of the profile integral,
+          // exact for the parabola on a segment that starts and ends on cell faces.
+          const double along = crossing(in.side, x, y, q);
           const double sn = (along - in.start) / (in.end - in.start);
-          const double prof = in.profile == Profile::Poiseuille ? 4.0 * sn * (1.0 - sn) : 1.0;
+          const bool on_end = along == in.start || along == in.end;
+          const double prof = (in.profile == Profile::Poiseuille ? 4.0 * sn * (1.0 - sn) : 1.0) *
+                              (on_end ? 0.5 : 1.0);
           // Unit inflow direction = -outward normal.
           const double cu = -(kCx[q] * kNormalX[in.side] + kCy[q] * kNormalY[in.side]) * prof;
           inlets_.push_back(

@@ -11,9 +11,22 @@
 //    u_w the (tangential) wall velocity of the side, 0 by default. rho_w = rho0 = 1: this keeps
 //    the wall term linear and the inflow rate independent of the local pressure (Ladd 1994).
 //  * Inlet segment (velocity by the same moving-wall bounce-back): u_w = u_peak * profile(s)
-//    pointing into the domain, s in (0,1) the position of the cell centre of x_f across the
-//    segment, profile 4s(1-s) (Poiseuille) or 1 (Uniform). Mass inflow per cell = rho0 u_w
-//    exactly. The caller passes the current peak velocity per inlet (ramps are its business).
+//    pointing into the domain, s in [0,1] the position across the segment where the link
+//    crosses the side (the cell centre of x_f for the normal link, the cell face for the two
+//    diagonals: the wall velocity of a moving bounce-back wall is the one at the link's
+//    crossing), profile 4s(1-s) (Poiseuille) or 1 (Uniform). Mass inflow per link =
+//    rho0 6 w_i |c_i.n| u_w exactly, per cell 2/3 u_w(centre) + 1/6 (u_w(left face) +
+//    u_w(right face)) (Simpson's rule of the profile). The caller passes the current peak
+//    velocity per inlet (ramps are its business).
+//    Nozzle pressure (measured, free_jet_ci lattice, tau 0.533, 11-cell nozzle): the largest
+//    2x2 checkerboard |p00 - p10 - p01 + p11|/4 is 1.0 % of 1/2 rho U^2 with TRT Lambda = 1/4
+//    and 1.3 % with MRT magic s_q, but 9 % with MRT s_q = 1.9 and 6.5 % with BGK: these relax
+//    the odd non-equilibrium moments at a rate near 2 (Lambda = (1/s_nu - 1/2)(1/s_odd - 1/2)
+//    ~ 1e-3), so the grid-scale (staggered) part of the steady solution is hardly coupled to
+//    the smooth part (Ginzburg, Verhaeghe & d'Humieres 2008, Commun. Comput. Phys. 3:427) and
+//    the sharp velocity gradients at the nozzle lips show as a standing cell-scale pattern that
+//    no inlet rule removes (equilibrium, local-density and regularised inlets: 15-20 %). Jet
+//    scenes should use TRT or MRT with mrt_magic_sq.
 //  * Outlet: convective (Orlanski/Sommerfeld-type) condition on the populations, Lou, Guo & Shi
 //    2013 (PRE 87:063301, "CBC"; Yang 2013), d f/dt + U d f/dn = 0, discretised implicitly:
 //        f_cbc^new = (f_halo^old + lambda f_int^new) / (1 + lambda),
@@ -59,8 +72,8 @@
 //  * Corners / segment ends: a link whose target lies outside two sides (a halo corner) takes
 //    the kind of higher priority Wall > Inlet > Outlet > Periodic, so a wall always closes a
 //    corner (no-slip corner) and each (x_f, i) gets exactly one link; an inlet link exists iff
-//    the cell centre of x_f lies in [start, end) of the segment, so a nozzle in a wall meets
-//    the wall without gaps or double links.
+//    the link crosses the side inside [start, end] of the segment (a crossing exactly on an
+//    end counts half), so a nozzle in a wall meets the wall without gaps or double links.
 #include <cstddef>
 #include <cstdint>
 #include <functional>

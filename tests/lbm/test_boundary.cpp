@@ -1,5 +1,6 @@
 // Domain boundaries: walls, moving walls, inlets, outlets; wall shear stress.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 
 #include "lbm_test_util.hpp"
@@ -120,14 +121,16 @@ TEST_CASE("Inlet-driven Poiseuille: second order, inflow = outflow", "[validatio
   // moving-wall bounce-back), convective outlet on the right, walls top/bottom, BGK tau 0.9.
   // References: analytic parabola u = U 4s(1-s) (fully developed, mid-channel column) and
   // mass conservation. Diffusive scaling U = 0.01 * 8/N, N = 8, 16, 32 (64 costs > 5 s).
-  // Measured: L2 1.4e-2, 3.7e-3, 9.3e-4 (order 1.96); +4000 steps for the outlet's pressure
+  // Measured: L2 7.3e-3, 1.8e-3, 4.6e-4 (order 2.00; 1.4e-2, 3.7e-3, 9.3e-4 while the
+  // diagonal links took the profile at the cell centre); +4000 steps for the outlet's pressure
   // anchor to settle. The profile compared is the mass flux rho u_x = rho0 U 4s(1-s): the
   // zero-gradient part of the outlet does not carry the Poiseuille pressure gradient, so the
   // level sits above rho0 by ~grad(rho)/k (measured at the outlet: 1.1 %, 0.21 %, 0.04 % for
   // N = 8, 16, 32); the flux is fixed by the inlet. Tolerances: order in [1.7, 2.4];
   // column fluxes at x = 1 and x = 3N-2 equal to 0.1 %, and equal to the inflow the links
-  // impose, sum_j U_j minus U_j/6 at the two corner cells (their diagonal link is a wall
-  // link, Wall > Inlet), to 0.1 %.
+  // impose to 0.1 %: each link carries the profile where it crosses the side (centre for the
+  // normal link, faces for the diagonals), which is Simpson's rule of the parabola on a
+  // segment from face to face, i.e. exactly rho0 (2/3) U N.
   CollisionParams p;
   p.tau = 0.9;
   const double nu = (p.tau - 0.5) / 3;
@@ -150,7 +153,8 @@ TEST_CASE("Inlet-driven Poiseuille: second order, inflow = outflow", "[validatio
       uy = 0;
     });
     r.step(int(4.0 * n * n / nu) + 4000);
-    double num = 0, den = 0, inflow = -(exact(0) + exact(n - 1)) / 6;
+    double num = 0, den = 0;
+    const double inflow = 2.0 / 3.0 * U * n;
     const auto rho = r.rho();
     for (int y = 0; y < n; ++y) {
       double ux, uy;
@@ -158,7 +162,6 @@ TEST_CASE("Inlet-driven Poiseuille: second order, inflow = outflow", "[validatio
       const double jx = ux * rho[std::size_t(y) * L + L / 2];
       num += (jx - exact(y)) * (jx - exact(y));
       den += exact(y) * exact(y);
-      inflow += exact(y);
     }
     ns.push_back(n);
     errs.push_back(std::sqrt(num / den));
@@ -284,6 +287,71 @@ TEST_CASE("Impinging jet from a nozzle in the top wall runs stably with entrainm
   CHECK(std::abs(out / inflow - 1) < 0.02);
 }
 
+namespace {
+
+// Largest 2x2 checkerboard amplitude |p00 - p10 - p01 + p11| / 4 of the lattice pressure
+// (rho - 1)/3 over all 2x2 blocks of fluid cells.
+double max_checkerboard(const std::vector<float>& rho, int nx, int ny) {
+  double m = 0;
+  for (int y = 0; y + 1 < ny; ++y)
+    for (int x = 0; x + 1 < nx; ++x) {
+      auto pr = [&](int i, int j) { return (double(rho[std::size_t(j) * nx + i]) - 1.0) / 3.0; };
+      m = std::max(m, std::abs(pr(x, y) - pr(x + 1, y) - pr(x, y + 1) + pr(x + 1, y + 1)) / 4);
+    }
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("Free jet from a nozzle: no pressure checkerboard at the nozzle, inflow = outflow",
+          "[validation]") {
+  // The free_jet_ci lattice in lattice units: 130 x 109 cells, Poiseuille nozzle in the closed
+  // top wall over [59.78, 70.65) (5 mm at dx = 0.46 mm, not aligned with the cells), peak
+  // U = 0.06 (0.6 m/s at 10 m/s lattice speed), tau 0.5326 (nu 5e-5 m^2/s), outlets left,
+  // right and bottom, smooth start 1 - exp(-t/217). 2,000 steps: the nozzle region is steady
+  // after ~1,000 (measured: the amplitude changes < 0.1 % of 1/2 rho U^2 from 1,000 to 4,350).
+  // Criterion (issue: the checkerboard next to the nozzle): largest 2x2 checkerboard amplitude
+  // of the pressure anywhere in the fluid <= 2 % of 1/2 rho0 U^2 for the jet settings (TRT
+  // Lambda = 1/4; MRT with the magic s_q). Measured 1.01 % and 1.28 % (before the inlet links
+  // took the profile where they cross the wall: 1.7 % and 2.8 %). With s_q = 1.9 or BGK the
+  // odd moments relax at ~2 and the amplitude is 9 % / 6.5 % (boundary.hpp); not asserted.
+  // Mass: net outflow through the three open sides equals the inflow (2/3) U W to 1 %
+  // (measured +0.2 % at 2,000 steps, the jet still filling the box).
+  const int nx = 130, ny = 109;
+  const double a = 59.78, b = 70.65, U = 0.06;
+  for (int variant = 0; variant < 2; ++variant) {
+    CollisionParams p;
+    p.tau = 0.5326;
+    if (variant == 0) {
+      p.model = Collision::Trt;
+      p.trt_lambda = 0.25;
+    } else {
+      p.model = Collision::Mrt;
+      p.magic_sq = true;
+    }
+    SideSpec s;
+    s.left = s.right = s.bottom = SideKind::Outlet;
+    s.top = SideKind::Wall;
+    Run<double> r(nx, ny, p, s, {InletSpec{3, a, b, Profile::Poiseuille}});
+    init_equilibrium(r.lat, 1.0, 0.0, 0.0);
+    for (int t = 0; t < 2000; ++t) {
+      r.u_inlet[0] = U * (1 - std::exp(-t / 217.0));
+      r.step();
+    }
+    const double q = 0.5 * U * U;
+    const double cb = max_checkerboard(r.rho(), nx, ny) / q;
+    const double inflow = r.u_inlet[0] * 2.0 / 3.0 * (b - a);
+    const double out = mass_flux_column(r.lat, p, nx - 1) - mass_flux_column(r.lat, p, 0) -
+                       mass_flux_row(r.lat, p, 0);
+    INFO((variant == 0 ? "TRT 1/4" : "MRT magic s_q") << ": checkerboard " << cb
+                                                       << " of 1/2 rho U^2, outflow/inflow "
+                                                       << out / inflow);
+    REQUIRE(check(r.lat).finite);
+    CHECK(cb <= 0.02);
+    CHECK(std::abs(out / inflow - 1) < 0.01);
+  }
+}
+
 TEST_CASE("Fixed obstacle rows cut by both outlets: jet cross flow stays finite and balanced",
           "[validation]") {
   // The jet_fixed_bed situation in small: nozzle [50, 70) in the closed top wall of a 120 x 60
@@ -393,7 +461,9 @@ TEST_CASE("Boundary link counts, memory and input errors", "[unit]") {
   // Closed box: 3 crossing directions per edge cell, 5 per corner cell (each (cell, q) one
   // link): 3 (2 nx + 2 ny - 8) + 4 * 5 = 6 nx + 6 ny - 4.
   CHECK(b.wall_links() + b.inlet_links() == 6 * 10 + 6 * 6 - 4);
-  CHECK(b.inlet_links() == 4 * 3);
+  // 4 cells under the segment [2, 6) with 3 inlet links each, plus the diagonal of each
+  // neighbour cell that crosses the side exactly at a segment end (counted at half speed).
+  CHECK(b.inlet_links() == 4 * 3 + 2);
   CHECK(b.bytes_allocated() > 0);
   SideSpec bad;
   bad.left = SideKind::Periodic;
