@@ -76,9 +76,12 @@ std::string GuardReport::diagnosis() const {
   std::ostringstream s;
   if (!finite) {
     s << "LBM: non-finite or non-positive density at cell (" << x << ", " << y << "). "
-      << "Likely cause: tau too close to 1/2 with BGK, Mach too high (last max Ma "
-      << max_mach << "), or an inlet started without a ramp. Fix: use MRT/TRT, raise tau "
-      << "(coarser dt or larger viscosity), lower the lattice velocity, or ramp the inlet.";
+      << "Likely cause: grid Reynolds number u dx/nu too high for the collision model (tau "
+      << "close to 1/2; with TRT or MRT magic s_q the slowly relaxed odd moments make the "
+      << "velocity inlet unstable first), Mach too high (last max Ma " << max_mach
+      << "), or an inlet started without a ramp. Fix: refine dx (lower u dx/nu), raise tau "
+      << "(coarser dt), use MRT with its default s_q rather than TRT near tau = 1/2, lower the "
+      << "lattice velocity, or ramp the inlet.";
   } else if (!ok) {
     s << "LBM: local Mach number " << max_mach << " at cell (" << x << ", " << y
       << ") exceeds the limit (compressibility error ~ Ma^2, blow-up near Ma 0.3-0.5). "

@@ -15,7 +15,11 @@ using scene::Effect;
 double max_grid_reynolds(Collision c) {
   switch (c) {
     case Collision::Bgk: return 20.0;
-    case Collision::Trt: return 60.0;
+    // TRT (and MRT with the magic s_q, which has the same slow odd rate): a nozzle jet at
+    // tau 0.515 fails at grid Re 12 (the velocity inlet where it meets the wall drifts and
+    // diverges when the odd moments relax slowly), runs at 10 (free_jet_ci lattice, 0.4 s;
+    // docs/stability.md). BGK and MRT with s_q = 1.9 run that case to grid Re 20.
+    case Collision::Trt: return 10.0;
     case Collision::Mrt: return 60.0;
   }
   return 20.0;
@@ -92,11 +96,12 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
                            " m/s) is >= 0.3: compressibility errors dominate and the run is unstable. Raise "
                            "fluid.lattice_speed to at least " + fmt(c_min, 3) + " m/s (Ma = 0.1)");
     }
-    const double re_lim = max_grid_reynolds(fl.collision);
+    const double re_lim = max_grid_reynolds(fl.collision == Collision::Mrt && fl.mrt_magic_sq ? Collision::Trt
+                                                                                              : fl.collision);
     if (p.re_grid > re_lim) {
       // u_lu/nu_lu = u dx / nu is independent of lattice_speed: refine dx or change the model.
       double dx_max = re_lim * fl.viscosity / std::max(p.u_max, 1e-30);
-      std::string alt = fl.collision == Collision::Bgk ? " or use fluid.collision = \"mrt\" (limit " +
+      std::string alt = fl.collision != Collision::Mrt ? " or use fluid.collision = \"mrt\" (limit " +
                                                              fmt(max_grid_reynolds(Collision::Mrt), 3) + ")"
                                                        : "";
       throw InputError(f, "domain.dx",

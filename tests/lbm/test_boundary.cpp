@@ -352,6 +352,51 @@ TEST_CASE("Free jet from a nozzle: no pressure checkerboard at the nozzle, inflo
   }
 }
 
+TEST_CASE("TRT nozzle jet near tau = 1/2: stable at the preflight's grid Reynolds limit 10",
+          "[validation]") {
+  // Issue: free_jet_ci with TRT and nu = 2.3e-5 m^2/s (tau 0.515, grid Re u dx/nu = 12) blew
+  // up at t = 0.09 s while BGK ran at grid Re 18. Measured cause: not the bulk (periodic
+  // uniform flow, shear layers and a sech^2 jet at the same tau, Lambda and U stay finite) and
+  // not the outlets (a channel with a velocity sink instead fails alike), but the velocity
+  // inlet where it meets the wall when the odd moments relax slowly (Lambda = 1/4 at tau 0.515:
+  // 1/w- = 17): the first-cell velocity creeps above the imposed one (0.057 -> 0.097 in
+  // 1,000 steps) and diverges; every inlet closure tried (local-density, equilibrium and
+  // non-equilibrium bounce-back) does the same. BGK and MRT with s_q = 1.9 run this lattice to
+  // grid Re 20. So the preflight's TRT limit is 10 (was 60). Reference: this measurement; the
+  // free_jet_ci lattice as in the checkerboard test, 8,700 steps = 0.4 s of the scene.
+  // Pass: grid Re 10 (U = 0.05) finite with max Mach < 0.2 at the end; grid Re 12 (U = 0.06)
+  // non-finite before the end (the limit is needed; if this starts to pass, the inlet got
+  // better and the limit in sim/units/preflight.cpp can be raised).
+  const int nx = 130, ny = 109;
+  CollisionParams p;
+  p.model = Collision::Trt;
+  p.tau = 0.515;
+  p.trt_lambda = 0.25;
+  const double nu = (p.tau - 0.5) / 3;
+  for (double re : {10.0, 12.0}) {
+    const double U = re * nu;
+    SideSpec s;
+    s.left = s.right = s.bottom = SideKind::Outlet;
+    Run<double> r(nx, ny, p, s, {InletSpec{3, 59.78, 70.65, Profile::Poiseuille}});
+    init_equilibrium(r.lat, 1.0, 0.0, 0.0);
+    GuardReport g;
+    int t = 0;
+    for (; t < 8700 && g.finite; ++t) {
+      r.u_inlet[0] = U * (1 - std::exp(-t / 217.0));
+      r.step();
+      if (t % 500 == 499) g = check(r.lat);
+    }
+    g = check(r.lat);
+    INFO("grid Re " << re << ": stopped at step " << t << ", " << g.diagnosis());
+    if (re <= 10.0) {
+      REQUIRE(g.finite);
+      CHECK(g.max_mach < 0.2);
+    } else {
+      CHECK_FALSE(g.finite);
+    }
+  }
+}
+
 TEST_CASE("Fixed obstacle rows cut by both outlets: jet cross flow stays finite and balanced",
           "[validation]") {
   // The jet_fixed_bed situation in small: nozzle [50, 70) in the closed top wall of a 120 x 60
