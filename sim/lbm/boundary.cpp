@@ -161,6 +161,21 @@ void DomainBoundary<T>::build(int nx, int ny, const SideSpec& sides,
         }
       }
     }
+  // Exact inflow: an inlet link injects coef * u_peak per step, so the discrete flux per unit
+  // peak speed is the sum of its coefs. Where a segment end falls inside a cell the sampled
+  // profile integrates with a small error (free_jet_ci nozzle: +0.05 %); scale each inlet's
+  // coefs so the inflow is exactly rho0 u_peak times the profile's integral over [start, end]
+  // (2/3 of the width for Poiseuille, the width for Uniform).
+  for (std::size_t k = 0; k < inlets.size(); ++k) {
+    double sum = 0;
+    for (const InletLink& l : inlets_)
+      if (l.inlet == k) sum += double(l.coef);
+    const double width = inlets[k].end - inlets[k].start;
+    const double target = (inlets[k].profile == Profile::Poiseuille ? 2.0 / 3.0 : 1.0) * width;
+    if (sum > 0)
+      for (InletLink& l : inlets_)
+        if (l.inlet == k) l.coef = T(double(l.coef) * target / sum);
+  }
   outlet_prev_.assign(outlets_.size(), T(0));
 }
 

@@ -16,8 +16,10 @@
 //    diagonals: the wall velocity of a moving bounce-back wall is the one at the link's
 //    crossing), profile 4s(1-s) (Poiseuille) or 1 (Uniform). Mass inflow per link =
 //    rho0 6 w_i |c_i.n| u_w exactly, per cell 2/3 u_w(centre) + 1/6 (u_w(left face) +
-//    u_w(right face)) (Simpson's rule of the profile). The caller passes the current peak
-//    velocity per inlet (ramps are its business).
+//    u_w(right face)) (Simpson's rule of the profile); the coefficients of each inlet are then
+//    scaled so that the total inflow is exactly rho0 u_peak times the integral of the profile
+//    (a segment end inside a cell otherwise costs ~0.05 %). The caller passes the current
+//    peak velocity per inlet (ramps are its business).
 //    Nozzle pressure (measured, free_jet_ci lattice, tau 0.533, 11-cell nozzle): the largest
 //    2x2 checkerboard |p00 - p10 - p01 + p11|/4 is 1.0 % of 1/2 rho U^2 with TRT Lambda = 1/4
 //    and 1.3 % with MRT magic s_q, but 9 % with MRT s_q = 1.9 and 6.5 % with BGK: these relax
