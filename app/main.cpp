@@ -1,7 +1,12 @@
 // jeterosion: command line. Subcommands are wired here; each lives in its own app/ file.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <algorithm>
+#include <cstdlib>
 #include <exception>
+#include <filesystem>
+#include <new>
+#include <thread>
 
 #include "app/commands.hpp"
 #include "app/run.hpp"
@@ -11,6 +16,27 @@
 static const char* kExitCodes =
     "Exit codes: 0 done; 1 internal error; 2 bad input or refused by preflight (nothing written); "
     "3 numerical instability (diagnosis printed and in summary.json); 130 interrupted (Ctrl-C, outputs written).";
+
+// --threads: 1 .. 4 x the hardware threads (at least 64): more only oversubscribes the cores, and
+// OpenMP cannot create an unbounded team (100000 threads crashed the runtime).
+static int max_threads() {
+  const unsigned hw = std::thread::hardware_concurrency();
+  return int(std::max(64u, 4 * std::max(1u, hw)));
+}
+
+static CLI::Validator thread_count() {
+  const int hi = max_threads();
+  return CLI::Validator(
+      [hi](std::string& v) -> std::string {
+        char* end = nullptr;
+        long n = std::strtol(v.c_str(), &end, 10);
+        if (v.empty() || *end || n < 1 || n > hi)
+          return "thread count must be an integer from 1 to " + std::to_string(hi) + " (4 x the " +
+                 std::to_string(std::thread::hardware_concurrency()) + " hardware threads, at least 64), got '" + v + "'";
+        return {};
+      },
+      "INT in [1, " + std::to_string(hi) + "]");
+}
 
 int main(int argc, char** argv) {
   CLI::App app{"jeterosion: 2D DEM-LBM simulator of erosion onset under an impinging jet.\n" + std::string(kExitCodes),
@@ -24,7 +50,7 @@ int main(int argc, char** argv) {
   r->add_option("scene", run.scene, "scene file (TOML, SI units)")->required();
   r->add_option("--out", run.out, "output folder (refused if it exists and is not empty, unless --force)");
   r->add_option("--set", run.overrides, "override a scene key: section.key=value (repeatable)");
-  r->add_option("--threads", run.threads, "OpenMP threads (default: all cores)");
+  r->add_option("--threads", run.threads, "OpenMP threads (default: all cores)")->check(thread_count());
   r->add_flag("--force", run.force, "replace an existing output folder");
   r->add_flag("--movie", run.movie, "assemble the frames into an MP4 with ffmpeg at the end");
   r->add_flag("--quiet", run.quiet, "no progress or tables");
@@ -50,14 +76,14 @@ int main(int argc, char** argv) {
   bd->add_option("scene", bed.scene, "scene with a [grains] generated-bed block")->required();
   bd->add_option("--out", bed.out, "bed file to write")->required();
   bd->add_option("--set", bed.overrides, "override a scene key (repeatable)");
-  bd->add_option("--threads", bed.threads, "OpenMP threads");
+  bd->add_option("--threads", bed.threads, "OpenMP threads")->check(thread_count());
   bd->add_flag("--force", bed.force, "overwrite an existing bed file");
 
   je::app::RenderOptions ren;
   auto* rd = app.add_subcommand("render", "Re-render frames from a run's snapshots without simulating again");
   rd->add_option("rundir", ren.rundir, "run folder with snapshots/")->required();
   rd->add_option("--field", ren.fields, "field(s) to render: speed pressure vorticity (default: the run's frames)");
-  rd->add_option("--every", ren.every, "render every n-th snapshot (default 1)");
+  rd->add_option("--every", ren.every, "render every n-th snapshot (default 1)")->check(CLI::Range(1, 1000000));
   rd->add_option("--out", ren.out, "output folder for frames (default RUNDIR/frames)");
 
   std::string movie_dir, movie_field = "speed";
@@ -69,8 +95,8 @@ int main(int argc, char** argv) {
   auto* s = app.add_subcommand("sweep", "Run a parametric study (local processes or MPI ranks)");
   s->add_option("study", sw.study_file, "study file (TOML)")->required();
   s->add_option("--out", sw.out_dir, "study folder (default out/<study name>)");
-  s->add_option("--jobs", sw.jobs, "cases run in parallel (default 1)");
-  s->add_option("--threads", sw.threads_per_case, "OpenMP threads per case (default 1)");
+  s->add_option("--jobs", sw.jobs, "cases run in parallel (default 1)")->check(CLI::Range(1, 1024));
+  s->add_option("--threads", sw.threads_per_case, "OpenMP threads per case (default 1)")->check(thread_count());
   s->add_flag("--force", sw.force, "start the study afresh (default: resume)");
 
   je::app::TradeoffOptions tr;
@@ -104,6 +130,14 @@ int main(int argc, char** argv) {
   } catch (const je::InstabilityError& e) {
     std::fprintf(stderr, "error: numerical instability: %s\n", e.what());
     return je::app::kUnstable;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // a path the user gave that cannot be read or written: bad input, not an internal error
+    std::fprintf(stderr, "error: %s: %s\n", e.path1().string().c_str(), e.code().message().c_str());
+    return je::app::kBadInput;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "error: out of memory: the run needs more memory than this machine gave it; coarsen "
+                         "domain.dx or shrink domain.size (`jeterosion check SCENE` prints the estimate)\n");
+    return je::app::kBadInput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "internal error: %s\n", e.what());
     return je::app::kInternal;

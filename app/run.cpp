@@ -40,19 +40,105 @@ double now_s() {
 
 // ---------------------------------------------------------------------------------------
 // [SECTION] Output folder: an existing non-empty folder is refused unless --force, so two
-// runs never mix silently. With --force the old contents are removed first.
+// runs never mix silently. --force replaces only a folder this program wrote: one that holds
+// the run marker (kRunMarker), written first thing into every run folder. A plain file, a
+// folder without the marker, or a path below a plain file is refused (exit 2) and left alone.
 // ---------------------------------------------------------------------------------------
-void prepare_out(const std::string& dir, bool force) {
+constexpr const char* kRunMarker = ".jeterosion_run";
+
+// Everything that can refuse the folder, checked before anything is built or written.
+void validate_out(const std::string& dir, bool force) {
   std::error_code ec;
-  if (fs::exists(dir, ec) && !fs::is_empty(dir, ec)) {
+  const fs::path p(dir);
+  const auto st = fs::status(p, ec);
+  if (fs::exists(st)) {
+    if (!fs::is_directory(st))
+      throw InputError(dir, "--out", "'" + dir + "' exists and is not a folder (a plain file or other); it is left "
+                                     "alone, --force or not: choose another --out");
+    if (fs::is_empty(p, ec)) return;
     if (!force)
       throw InputError(dir, "--out", "output folder '" + dir + "' exists and is not empty; pass --force to replace it "
-                                     "or choose another with --out");
-    fs::remove_all(dir, ec);
-    if (ec) throw std::runtime_error("cannot clear '" + dir + "': " + ec.message());
+                                     "(only a jeterosion run folder) or choose another with --out");
+    if (!fs::is_regular_file(p / kRunMarker, ec))
+      throw InputError(dir, "--out", "output folder '" + dir + "' is not a jeterosion run folder (it has no " +
+                                         std::string(kRunMarker) + " marker), so --force does not replace it; "
+                                         "remove it yourself or choose another --out");
+    if (::access(dir.c_str(), W_OK) != 0)
+      throw InputError(dir, "--out", "output folder '" + dir + "' is not writable");
+    return;
   }
-  for (const char* sub : {"", "series", "frames", "plots", "snapshots"}) fs::create_directories(fs::path(dir) / sub);
+  // a new folder: the nearest existing ancestor must be a writable folder
+  fs::path a = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  while (!a.empty() && !fs::exists(a, ec)) a = a.parent_path();
+  if (a.empty()) a = ".";
+  if (!fs::is_directory(a, ec))
+    throw InputError(dir, "--out", "cannot create output folder '" + dir + "': '" + a.string() +
+                                       "' is a plain file, not a folder; choose another --out");
+  if (::access(a.c_str(), W_OK) != 0)
+    throw InputError(dir, "--out", "cannot create output folder '" + dir + "': no write permission in '" +
+                                       a.string() + "'; choose another --out");
 }
+
+void prepare_out(const std::string& dir, bool force, const std::string& scene) {
+  validate_out(dir, force);
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_empty(dir, ec)) {
+    fs::remove_all(dir, ec);  // validate_out found the run marker
+    if (ec) throw InputError(dir, "--out", "cannot clear '" + dir + "': " + ec.message());
+  }
+  for (const char* sub : {"", "series", "frames", "plots", "snapshots"}) {
+    fs::create_directories(fs::path(dir) / sub, ec);
+    if (ec) throw InputError(dir, "--out", "cannot create '" + (fs::path(dir) / sub).string() + "': " + ec.message());
+  }
+  io::write_file_atomic((fs::path(dir) / kRunMarker).string(),
+                        std::string("jeterosion run folder (") + JE_VERSION + "); scene " + scene +
+                            "\nThis marker lets `jeterosion run --force` replace this folder.\n");
+}
+
+// Memory the machine can give this process now: the smaller of MemAvailable (/proc/meminfo) and
+// the room left under a cgroup v2 limit (containers). 0 when neither can be read.
+double available_memory_bytes() {
+  double avail = 0;
+  if (std::FILE* f = std::fopen("/proc/meminfo", "r")) {
+    char line[256];
+    while (std::fgets(line, sizeof line, f)) {
+      unsigned long long kb = 0;
+      if (std::sscanf(line, "MemAvailable: %llu kB", &kb) == 1) avail = double(kb) * 1024;
+    }
+    std::fclose(f);
+  }
+  auto read_num = [](const char* path) -> double {
+    std::FILE* f = std::fopen(path, "r");
+    if (!f) return -1;
+    char b[64] = {};
+    double v = -1;
+    if (std::fgets(b, sizeof b, f) && b[0] >= '0' && b[0] <= '9') v = std::atof(b);
+    std::fclose(f);
+    return v;
+  };
+  const double max = read_num("/sys/fs/cgroup/memory.max"), cur = read_num("/sys/fs/cgroup/memory.current");
+  if (max > 0 && cur >= 0) avail = avail > 0 ? std::min(avail, max - cur) : max - cur;
+  return avail;
+}
+
+// Series files grow as the run goes: after each output the new rows are appended and the file
+// is closed (flushed to the OS), so a run killed at any point keeps every row it had sampled.
+struct SeriesWriter {
+  std::map<std::string, std::size_t> written;  // rows already in each file
+  void sync(const std::string& dir, const std::map<std::string, io::CsvTable>& series) {
+    for (auto& [name, table] : series) {
+      const std::string path = dir + "/series/" + name + ".csv";
+      auto it = written.find(name);
+      if (it == written.end()) {
+        io::write_file_atomic(path, table.str());
+        written[name] = table.rows();
+      } else if (table.rows() > it->second) {
+        io::append_file(path, table.rows_str(it->second));
+        it->second = table.rows();
+      }
+    }
+  }
+};
 
 // ---------------------------------------------------------------------------------------
 // [SECTION] Progress: a bar on a terminal, one plain line every few seconds otherwise.
@@ -268,18 +354,53 @@ int run_main(const RunOptions& o) {
     auto spec = scene::load_scene(o.scene, o.overrides);
     if (spec.output.frames.size() && !spec.has(scene::Effect::Fluid))
       throw InputError(o.scene, "output.frames", "frames need effect \"fluid\"");
+    // preflight from the scene alone (no bed built, nothing allocated), memory included
+    auto pre = units::preflight(spec);
+    const double avail = available_memory_bytes();
     if (o.check_only) {
       // validate and print; build nothing (no bed is generated, no lattice allocated)
-      auto pre = units::preflight(spec);
       std::fprintf(stderr, "scene %s (%s)\n%s", spec.name.c_str(), o.scene.c_str(), units::format_table(pre).c_str());
+      std::fprintf(stderr, "memory estimate: %s (lattice %s, fields %s, coupling %s, DEM %s); available: %s\n",
+                   units::format_bytes(pre.memory.total()).c_str(), units::format_bytes(pre.memory.lattice).c_str(),
+                   units::format_bytes(pre.memory.fields).c_str(), units::format_bytes(pre.memory.coupling).c_str(),
+                   units::format_bytes(pre.memory.dem).c_str(), avail > 0 ? units::format_bytes(avail).c_str() : "unknown");
+      units::check_memory(spec, pre, avail);
       std::fprintf(stderr, "step plan (effects: %s)\n", spec.effects.joined().c_str());
       for (auto& n : sim::planned_stages(spec)) std::fprintf(stderr, "  %s\n", n.c_str());
       std::fprintf(stderr, "check: scene is valid; nothing was run or written\n");
       return kOk;
     }
-    sim = std::make_unique<sim::Simulation>(spec);
+    units::check_memory(spec, pre, avail);
     out = o.out.empty() ? "out/" + spec.name : o.out;
-    if (!o.quiet || o.check_only) {
+    validate_out(out, o.force);
+    try {
+      sim = std::make_unique<sim::Simulation>(spec);
+    } catch (const InstabilityError& e) {
+      // a failure while the scene is built (bed deposition, settling): a normal diagnosis with
+      // a run folder and summary.json that names the phase
+      const std::string what = e.what();
+      std::string phase = "setup";
+      for (const char* ph : {sim::kPhaseBedGeneration, sim::kPhaseSettling})
+        if (what.rfind(ph, 0) == 0) phase = ph;
+      prepare_out(out, o.force, o.scene);
+      std::fprintf(stderr, "error: numerical instability during %s\n", what.c_str());
+      io::Json summary = io::Json::object();
+      summary["jeterosion_version"] = JE_VERSION;
+      summary["status"] = "unstable";
+      summary["exit_code"] = int(kUnstable);
+      summary["phase"] = phase;
+      summary["diagnosis"] = what;
+      summary["scene"] = scene_echo(spec);
+      summary["units"] = units_json(pre);
+      summary["warnings"] = pre.warnings;
+      summary["simulated_time_s"] = 0.0;
+      io::write_file_atomic(out + "/summary.json", summary.dump());
+      io::write_file_atomic(out + "/results.tsv", "status\tunstable\nexit_code\t3\nsimulated_time_s\t0\n");
+      std::fprintf(stderr, "%s: unstable during %s; summary in %s/summary.json\n", spec.name.c_str(), phase.c_str(),
+                   out.c_str());
+      return kUnstable;
+    }
+    if (!o.quiet) {
       std::fprintf(stderr, "scene %s (%s)\n", spec.name.c_str(), o.scene.c_str());
       std::fprintf(stderr, "%s", units::format_table(sim->units()).c_str());
       for (auto& w : sim->warnings())
@@ -290,11 +411,7 @@ int run_main(const RunOptions& o) {
       for (auto& [k, v] : sim->bytes_by_module()) std::fprintf(stderr, " %s %.1f MB", k.c_str(), v * 1e-6);
       std::fprintf(stderr, "\n");
     }
-    if (o.check_only) {
-      std::fprintf(stderr, "check: scene is valid; nothing was run or written\n");
-      return kOk;
-    }
-    prepare_out(out, o.force);
+    prepare_out(out, o.force, o.scene);
   } catch (const InputError& e) {
     print_input_error(e);
     return kBadInput;
@@ -309,13 +426,19 @@ int run_main(const RunOptions& o) {
   const double every = spec.output.every > 0 ? spec.output.every : spec.duration;
   double next_out = 0;
   std::string status = "done";
-  std::string diagnosis;
+  std::string diagnosis, failed_part;
   int code = kOk;
   bool have_last_good = false;  // snapshots/last_good.jesnap: the last state that passed the guards
   double last_good_time = -1;
   const double t0 = now_s();
+  SeriesWriter series_files;
+  // One output: the guard first (an instability found here throws before anything of this state
+  // is written, so frames, snapshots and series stop at the last good output), then the series
+  // row (appended to series/*.csv at once), snapshots and frames.
   auto output = [&]() {
+    if (spec.has(scene::Effect::Fluid)) sim->check_health();
     sim->sample_series();
+    series_files.sync(out, sim->series());
     if (spec.output.snapshots || spec.output.vtk) {
       FrameView v = sim->view();
       char name[256];
@@ -360,7 +483,26 @@ int run_main(const RunOptions& o) {
     status = "unstable";
     diagnosis = e.what();
     code = kUnstable;
-    std::fprintf(stderr, "\nerror: numerical instability: %s\n", e.what());
+    // A fluid that has blown up throws the grains apart: the DEM (or the coupling guard) may be
+    // the first to notice. Ask the fluid guard before blaming the part that reported it.
+    if (diagnosis.rfind("at t = ", 0) != 0 || diagnosis.find("LBM:") == std::string::npos) {
+      std::string fluid = sim->fluid_health();
+      if (!fluid.empty()) diagnosis = fluid + " [reported first as a symptom by the grains: " + diagnosis + "]";
+    }
+    failed_part = diagnosis.find("LBM:") != std::string::npos ? "fluid" : "grains";
+    if (failed_part == "grains" && spec.has(scene::Effect::Coupling) && spec.grains.density < spec.fluid.density) {
+      // A body lighter than the fluid it displaces, coupled explicitly (the fluid force of one
+      // step moves the grain in the next), is the added-mass instability of Ladd & Verberg (2001,
+      // J. Stat. Phys. 104): the lattice speed is not the cause, and raising it does not cure it.
+      char b[320];
+      std::snprintf(b, sizeof b,
+                    " [This scene: grains.density = %.4g kg/m^3 is below fluid.density = %.4g kg/m^3. A grain lighter "
+                    "than the fluid is unstable with this explicit coupling whatever the lattice speed; use "
+                    "grains.density >= fluid.density.]",
+                    spec.grains.density, spec.fluid.density);
+      diagnosis += b;
+    }
+    std::fprintf(stderr, "\nerror: numerical instability (%s): %s\n", failed_part.c_str(), diagnosis.c_str());
     if (have_last_good) {
       auto last_good = io::Snapshot::read(out + "/snapshots/last_good.jesnap");
       if (!spec.output.frames.empty()) {
@@ -385,7 +527,11 @@ int run_main(const RunOptions& o) {
   summary["jeterosion_version"] = JE_VERSION;
   summary["status"] = status;
   summary["exit_code"] = code;
-  if (!diagnosis.empty()) summary["diagnosis"] = diagnosis;
+  if (!diagnosis.empty()) {
+    summary["diagnosis"] = diagnosis;
+    summary["phase"] = "run";
+    summary["failed_part"] = failed_part;
+  }
   summary["scene"] = scene_echo(spec);
   summary["units"] = units_json(sim->units());
   summary["warnings"] = sim->warnings();
@@ -418,7 +564,7 @@ int run_main(const RunOptions& o) {
       summary["results_error"] = e.what();
     }
   }
-  for (auto& [name, table] : sim->series()) table.save(out + "/series/" + name + ".csv");
+  series_files.sync(out, sim->series());
   for (auto& [name, table] : sim->result_tables()) table.save(out + "/series/" + name + ".csv");
   io::write_file_atomic(out + "/summary.json", summary.dump());
   // flat scalar results for studies

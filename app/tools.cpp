@@ -88,7 +88,16 @@ int render_main(const RenderOptions& o) {
     if (e.path().extension() == ".jesnap" && e.path().filename().string().rfind("snap_", 0) == 0)
       files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
-  if (files.empty()) throw InputError(snapdir.string(), "snapshots", "no snap_*.jesnap files to render");
+  // A run without cadence snapshots (output.snapshots = false) or one stopped by an instability
+  // still has the last state that passed the guards: render that one.
+  bool last_good_only = false;
+  if (files.empty() && fs::is_regular_file(snapdir / "last_good.jesnap")) {
+    files.push_back((snapdir / "last_good.jesnap").string());
+    last_good_only = true;
+  }
+  if (files.empty())
+    throw InputError(snapdir.string(), "snapshots", "no snap_*.jesnap or last_good.jesnap files to render "
+                                                    "(run with output.snapshots = true)");
   std::vector<std::string> fields = o.fields;
   if (fields.empty()) fields = {"speed"};
   std::string out = o.out.empty() ? (fs::path(o.rundir) / "frames").string() : o.out;
@@ -112,13 +121,14 @@ int render_main(const RenderOptions& o) {
     auto v = snap.view();
     if (!r) r = std::make_unique<render::FrameRenderer>(1024, 768);
     std::string stem = fs::path(files[i]).stem().string();  // snap_00012
-    int index = std::atoi(stem.c_str() + 5);
+    int index = last_good_only ? 0 : std::atoi(stem.c_str() + 5);
     for (auto& f : fields) {
       render::FrameStyle st;
       st.field = f;
       st.lo = range[f].lo;
       st.hi = range[f].hi;
-      render::write_png(out + "/" + render::frame_filename(f, index), r->render(v, st), 1);
+      const std::string name = last_good_only ? "last_good_" + f + ".png" : render::frame_filename(f, index);
+      render::write_png(out + "/" + name, r->render(v, st), 1);
       ++n;
     }
   }

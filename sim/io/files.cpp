@@ -31,6 +31,14 @@ std::string read_file(const std::string& path) {
   return text;
 }
 
+void append_file(const std::string& path, const std::string& text) {
+  std::FILE* f = std::fopen(path.c_str(), "ab");
+  if (!f) throw std::runtime_error("cannot append to '" + path + "'");
+  bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+  ok = (std::fclose(f) == 0) && ok;
+  if (!ok) throw std::runtime_error("write failed for '" + path + "' (disk full?)");
+}
+
 void CsvTable::row(const std::vector<double>& values) {
   if (values.size() != columns_.size()) throw std::logic_error("CsvTable: row width differs from header");
   data_.insert(data_.end(), values.begin(), values.end());
@@ -41,9 +49,14 @@ std::string CsvTable::str() const {
   for (auto& c : comments_) out += "# " + c + "\n";
   for (std::size_t i = 0; i < columns_.size(); ++i) out += (i ? "," : "") + columns_[i];
   out += "\n";
+  return out + rows_str(0);
+}
+
+std::string CsvTable::rows_str(std::size_t first_row) const {
+  std::string out;
   char buf[40];
   const std::size_t w = columns_.size();
-  for (std::size_t r = 0; w && r < data_.size() / w; ++r) {
+  for (std::size_t r = first_row; w && r < data_.size() / w; ++r) {
     for (std::size_t i = 0; i < w; ++i) {
       std::snprintf(buf, sizeof buf, "%.9g", data_[r * w + i]);
       if (i) out += ',';

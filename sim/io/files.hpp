@@ -9,6 +9,9 @@ namespace je::io {
 // Writes `text` to `path` atomically. Throws std::runtime_error on failure.
 void write_file_atomic(const std::string& path, const std::string& text);
 std::string read_file(const std::string& path);  // throws std::runtime_error
+// Appends `text` to `path` and closes it (the bytes are with the OS when this returns, so a
+// process killed afterwards keeps them). Throws std::runtime_error on failure.
+void append_file(const std::string& path, const std::string& text);
 
 class CsvTable {
  public:
@@ -17,7 +20,8 @@ class CsvTable {
   void comment(const std::string& c) { comments_.push_back(c); }
   void row(const std::vector<double>& values);
   std::size_t rows() const { return data_.size() / (columns_.empty() ? 1 : columns_.size()); }
-  std::string str() const;
+  std::string str() const;                         // comments, header and every row
+  std::string rows_str(std::size_t first_row) const;  // rows from first_row on, no header
   // column by name (empty if absent); used by the plots
   std::vector<double> column(const std::string& name) const {
     std::vector<double> v;

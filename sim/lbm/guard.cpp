@@ -81,7 +81,8 @@ std::string GuardReport::diagnosis() const {
       << "(coarser dt or larger viscosity), lower the lattice velocity, or ramp the inlet.";
   } else if (!ok) {
     s << "LBM: local Mach number " << max_mach << " at cell (" << x << ", " << y
-      << ") exceeds the limit (compressibility error ~ Ma^2, blow-up near Ma 0.3-0.5). "
+      << ") exceeds the guard's limit " << kGuardMachLimit
+      << " (compressibility error ~ Ma^2, blow-up near Ma 0.4-0.5). "
       << "Fix: reduce the lattice velocity (smaller dt, i.e. larger lattice_speed), or "
       << "refine dx.";
   } else {

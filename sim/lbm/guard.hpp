@@ -19,8 +19,13 @@ struct GuardReport {
   std::string diagnosis() const;  // what / where / likely cause / fix, for InstabilityError
 };
 
-// mach_limit: LBM compressibility error grows as Ma^2; beyond ~0.3 BGK is close to blowing up.
+// The local Mach number at which a run is stopped. LBM compressibility error grows as Ma^2 and
+// the schemes blow up near Ma 0.4-0.5; preflight (units/preflight.hpp kMaxMach = 0.25) accepts
+// prescribed speeds only up to 0.25, so an accepted flow may be locally 1.4 times faster than
+// what it prescribes before this guard stops it.
+inline constexpr double kGuardMachLimit = 0.35;
+
 template <class T>
-GuardReport check(const Lattice<T>& lat, double mach_limit = 0.3);
+GuardReport check(const Lattice<T>& lat, double mach_limit = kGuardMachLimit);
 
 }  // namespace je::lbm

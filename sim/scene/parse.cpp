@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <set>
 #include <sstream>
@@ -163,7 +164,9 @@ class Section {
     if (!a) c_.fail(n, key(k), "'" + key(k) + "' must be a list of numbers");
     for (auto& e : *a) {
       if (!e.is_number()) c_.fail(&e, key(k), "'" + key(k) + "' entries must be numbers");
-      out.push_back(e.value<double>().value());
+      const double v = e.value<double>().value();
+      if (!std::isfinite(v)) c_.fail(&e, key(k), "'" + key(k) + "' entries must be finite numbers (got nan or inf)");
+      out.push_back(v);
     }
     return out;
   }
@@ -176,7 +179,10 @@ class Section {
     auto* a = n->as_array();
     if (!a || a->size() != 2 || !(*a)[0].is_number() || !(*a)[1].is_number())
       c_.fail(n, key(k), "'" + key(k) + "' must be a pair of numbers [x, y] (" + std::string(unit) + ")");
-    return {(*a)[0].value<double>().value(), (*a)[1].value<double>().value()};
+    const Vec2 v{(*a)[0].value<double>().value(), (*a)[1].value<double>().value()};
+    if (!std::isfinite(v.x) || !std::isfinite(v.y))
+      c_.fail(n, key(k), "'" + key(k) + "' must be finite numbers [x, y] (" + std::string(unit) + "), got nan or inf");
+    return v;
   }
   [[noreturn]] void fail(const std::string& k, const std::string& msg) const {
     c_.fail(node(k) ? node(k) : self_, key(k), msg);
@@ -299,12 +305,29 @@ SideKind side_kind_of(const std::string& s) {
   return SideKind::Wall;
 }
 
+// Every floating-point value anywhere in the scene (file or --set) must be finite: TOML allows
+// nan and inf, and a NaN compares false with every range bound, so it would pass them all.
+// `where` is the nearest enclosing location known (a --set or file:line), for values inside a list.
+void reject_non_finite(const Ctx& c, const toml::node& n, const std::string& path, std::string where) {
+  if (c.origin.count(&n) || n.source().begin.line > 0) where = c.where(&n);
+  if (auto* t = n.as_table()) {
+    for (auto&& [k, v] : *t)
+      reject_non_finite(c, v, path.empty() ? std::string(k.str()) : path + "." + std::string(k.str()), where);
+  } else if (auto* a = n.as_array()) {
+    for (std::size_t i = 0; i < a->size(); ++i) reject_non_finite(c, (*a)[i], path + "[" + std::to_string(i) + "]", where);
+  } else if (auto* f = n.as_floating_point()) {
+    if (!std::isfinite(f->get()))
+      throw InputError(where, path, "'" + path + "' is not a finite number (nan or inf); give a finite value in SI units");
+  }
+}
+
 // ---------------------------------------------------------------------------------------
 // [SECTION] Sections
 // ---------------------------------------------------------------------------------------
 SceneSpec build_spec(const toml::table& root, const Ctx& c) {
   SceneSpec s;
   s.file = c.file;
+  reject_non_finite(c, root, "", c.file);
   for (auto&& [k, v] : root) {
     std::string ks(k.str());
     if (std::find(kSections.begin(), kSections.end(), ks) == kSections.end()) {
@@ -471,10 +494,20 @@ SceneSpec build_spec(const toml::table& root, const Ctx& c) {
     ct.ks = gr.number("ks", 1.1e5, 0.0, HUGE_VAL, "N s/m per m depth");
     ct.kt = gr.number("kt", 0.0, 0.0, HUGE_VAL, "N/m per m depth");
     if (gr.has("eta_n")) ct.eta_n = gr.number("eta_n", 0.0, 0.0, HUGE_VAL, "N s/m per m depth");
-    ct.restitution = gr.number("restitution", 0.5, 0.0, 1.0, "", true);
+    // e >= 1e-4: below it the damping ratio for e (dem/contact_params) exceeds 50, far overdamped
+    ct.restitution = gr.number("restitution", 0.5, 1e-4, 1.0, "");
     if (gr.has("eta_n") && gr.has("restitution"))
       gr.fail("eta_n", "give either 'grains.eta_n' or 'grains.restitution', not both");
-    ct.friction = gr.number("friction", 0.3, 0.0, 10.0, "");
+    // Coulomb mu <= 1 (natural sands: 0.3-0.8). The tangential law is viscous (ks |v_t|) capped
+    // at mu F_n; at the DEM step the viscous part alone is not stable (ks dt / m* >> 2 with the
+    // paper's values), so the cap bounds a force that flips sign each step, and a larger cap puts
+    // more energy in. Measured on erosion_onset.toml's generated bed: mu = 1 deposits and settles,
+    // mu = 2 does not settle within 20 s, mu = 10 overlaps 0.5 R at once.
+    ct.friction = gr.number("friction", 0.3, 0.0, HUGE_VAL, "");
+    if (ct.friction > 1.0)
+      gr.fail("friction", "'grains.friction' = " + std::to_string(ct.friction) +
+                              " is above 1, where the DEM's capped viscous friction law is not stable (a generated bed "
+                              "does not settle at 2 and blows up at 10); use grains.friction <= 1 (sands: 0.3-0.8)");
     for (const char* k : {"rolling_friction", "rolling_viscosity"})
       if (gr.has(k) && !s.has(Effect::RollingFriction))
         gr.fail(k, std::string("'grains.") + k + "' is given but the scene does not enable effect "
@@ -488,11 +521,23 @@ SceneSpec build_spec(const toml::table& root, const Ctx& c) {
     g.contain_at_outlets = gr.boolean("contain_at_outlets", true);
     if (g.mean_diameter > 0 && g.bed_height <= 0 && g.bed_file.empty())
       gr.fail("bed_height", "a generated bed needs 'grains.bed_height' (m)");
+    if (g.mean_diameter > 0 && g.bed_file.empty()) {
+      // the deposition (dem/bed.cpp) needs a width of 4 D_max and a height of one D_max
+      const double d_max = 2 * g.polydispersity * g.mean_diameter / (1 + g.polydispersity);
+      if (s.lx < 4 * d_max)
+        gr.fail("mean_diameter", "a generated bed needs a domain at least 4 D_max = " + std::to_string(4 * d_max) +
+                                     " m wide (domain.size[0] = " + std::to_string(s.lx) +
+                                     " m); lower grains.mean_diameter or widen the domain");
+      if (g.bed_height < d_max)
+        gr.fail("bed_height", "'grains.bed_height' = " + std::to_string(g.bed_height) +
+                                  " m is below one D_max = " + std::to_string(d_max) + " m; raise it");
+    }
   }
   if (s.has(Effect::Obstacles) && s.obstacles.empty() && s.obstacle_bed.empty() &&
       (s.has(Effect::Grains) || g.mean_diameter <= 0))
     c.fail(nullptr, "obstacle", "effect \"obstacles\" needs [[obstacle]] disks, [obstacles] bed = \"file\" or a "
                                 "generated fixed bed ([grains] mean_diameter, polydispersity, bed_height)");
+  std::vector<const toml::node*> grain_nodes;
   for (auto& ge : array_of_tables(c, root, "grain")) {
     ge.allow({"center", "radius", "velocity", "angular_velocity"});
     GrainSpec e;
@@ -505,6 +550,37 @@ SceneSpec build_spec(const toml::table& root, const Ctx& c) {
       ge.fail("center", "grain lies (partly) outside the domain [0, " + std::to_string(s.lx) + "] x [0, " +
                             std::to_string(s.ly) + "] m");
     g.list.push_back(e);
+    grain_nodes.push_back(ge.self());
+  }
+  {
+    // Two explicit grains that overlap by more than kMaxInitialOverlap of the smaller radius start
+    // with a contact force the DEM step cannot integrate (it would launch them apart at once).
+    // A sweep over x keeps this O(n log n + pairs in reach).
+    constexpr double kMaxInitialOverlap = 0.1;
+    std::vector<std::size_t> order(g.list.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    double rmax = 0;
+    for (auto& e : g.list) rmax = std::max(rmax, e.radius);
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return g.list[a].center.x < g.list[b].center.x; });
+    for (std::size_t ia = 0; ia < order.size(); ++ia) {
+      const GrainSpec& a = g.list[order[ia]];
+      for (std::size_t ib = ia + 1; ib < order.size(); ++ib) {
+        const GrainSpec& b = g.list[order[ib]];
+        if (b.center.x - a.center.x > a.radius + rmax) break;
+        const double d = std::hypot(b.center.x - a.center.x, b.center.y - a.center.y);
+        const double overlap = a.radius + b.radius - d, rs = std::min(a.radius, b.radius);
+        if (overlap > kMaxInitialOverlap * rs) {
+          std::size_t i = std::min(order[ia], order[ib]), j = std::max(order[ia], order[ib]);
+          std::ostringstream os;
+          os << "[[grain]] " << i << " (" << c.where(grain_nodes[i]) << ") and [[grain]] " << j << " ("
+             << c.where(grain_nodes[j]) << ") overlap by " << overlap << " m = " << overlap / rs
+             << " of the smaller radius (at most " << kMaxInitialOverlap
+             << " is allowed): move them apart to a centre distance of at least "
+             << a.radius + b.radius - kMaxInitialOverlap * rs << " m";
+          c.fail(grain_nodes[j], "grain[" + std::to_string(j) + "].center", os.str());
+        }
+      }
+    }
   }
   if (grains && g.list.empty() && g.mean_diameter <= 0 && g.bed_file.empty())
     c.fail(gr.self(), "grains", "effect \"grains\" needs [[grain]] entries, [grains] bed = \"file\" or a generated "
@@ -618,6 +694,10 @@ SceneSpec parse_scene_text(const std::string& text, const std::string& name,
 }
 
 SceneSpec load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path, "", "'" + path + "' is a directory, not a scene file; give a .toml scene, e.g. " +
+                                   "assets/scenes/free_jet_ci.toml");
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw InputError(path, "", "cannot open scene file '" + path + "'");
   std::string text;

@@ -58,7 +58,14 @@ dem::Bed generate(const scene::SceneSpec& s) {
   // for 0.02 s: the residual creep of the regularised friction is ~1e-3 m/s (dem/bed.hpp).
   b.settle_speed_fraction = 0.02;
   b.max_time = 20.0;
-  return dem::build_bed(b);
+  try {
+    return dem::build_bed(b);
+  } catch (const InstabilityError& e) {
+    throw InstabilityError(std::string(kPhaseBedGeneration) + ": " + e.what());
+  } catch (const InputError& e) {
+    // dem/bed.cpp names its own keys ("bed.width"); point at the scene's [grains] block instead
+    throw InputError(s.file, "grains", std::string("the generated bed is refused: ") + e.what() + " (" + e.key + ")");
+  }
 }
 }  // namespace
 

@@ -134,6 +134,7 @@ struct FluidPart final : FluidBase {
     if (s.has(Effect::Coupling) && moving) {
       coupling::MovingGrainsOptions opt;
       opt.max_cells_per_step = s.coupling.max_cell_fraction;
+      opt.scale = scale;  // the guard's message converts lattice speeds to m/s with it
       for (auto& in : s.inlets) {
         double a = scale.to_lattice_length(in.center - in.width / 2), b = scale.to_lattice_length(in.center + in.width / 2);
         double nxl = p.nx, nyl = p.ny;
@@ -180,7 +181,7 @@ struct FluidPart final : FluidBase {
     grain_motion.assign(d.view(), scale, hydraulic);
     stepper->update_solid_map(lat, *grains, grain_motion);
   }
-  lbm::GuardReport guard() const override { return lbm::check(lat, 0.3); }
+  lbm::GuardReport guard() const override { return lbm::check(lat, lbm::kGuardMachLimit); }
   void fields(FluidFields& out, const LatticeScale& s) const override {
     const int nx = lat.nx(), ny = lat.ny();
     const std::size_t n = std::size_t(nx) * ny;
@@ -333,7 +334,11 @@ Simulation::Simulation(scene::SceneSpec spec) : spec_(std::move(spec)), impl_(st
                            : Vec2{};
       dem::DemSolver pre(*I.disks, settle);
       double dt = pre_.dem_dt > 0 ? pre_.dem_dt : 1e-5;
-      for (double t = 0; t < s.grains.settle_time; t += dt) pre.step(dt);
+      try {
+        for (double t = 0; t < s.grains.settle_time; t += dt) pre.step(dt);
+      } catch (const InstabilityError& e) {
+        throw InstabilityError(std::string(kPhaseSettling) + ": " + e.what());
+      }
       for (std::size_t i = 0; i < I.disks->size(); ++i) I.disks->vx[i] = I.disks->vy[i] = I.disks->omega[i] = 0;
       I.dem->invalidate_neighbours();
     }
@@ -439,17 +444,20 @@ double Simulation::inlet_velocity() const {
   return u;
 }
 
+std::string Simulation::fluid_health() const {
+  auto& I = *impl_;
+  if (!I.fluid) return {};
+  auto g = I.fluid->guard();
+  if (g.ok) return {};
+  char b[256];
+  std::snprintf(b, sizeof b, "at t = %.6g s (step %llu), cell (%d, %d) = (%.4g, %.4g) m: ", time_,
+                (unsigned long long)steps_, g.x, g.y, (g.x + 0.5) * spec_.dx, (g.y + 0.5) * spec_.dx);
+  return std::string(b) + g.diagnosis();
+}
+
 void Simulation::check_health() {
   auto& I = *impl_;
-  if (I.fluid) {
-    auto g = I.fluid->guard();
-    if (!g.ok) {
-      char b[256];
-      std::snprintf(b, sizeof b, "at t = %.6g s (step %llu), cell (%d, %d) = (%.4g, %.4g) m: ", time_,
-                    (unsigned long long)steps_, g.x, g.y, (g.x + 0.5) * spec_.dx, (g.y + 0.5) * spec_.dx);
-      throw InstabilityError(std::string(b) + g.diagnosis());
-    }
-  }
+  if (auto d = fluid_health(); !d.empty()) throw InstabilityError(d);
   if (I.disks) {
     for (std::size_t i = 0; i < I.disks->size(); ++i) {
       double x = I.disks->x[i], y = I.disks->y[i], v = I.disks->vx[i] * I.disks->vx[i] + I.disks->vy[i] * I.disks->vy[i];

@@ -17,6 +17,11 @@
 
 namespace je::sim {
 
+// Instabilities during construction carry the phase they happened in as a message prefix
+// ("bed generation: ..."), so app can name it in summary.json.
+inline constexpr const char* kPhaseBedGeneration = "bed generation";
+inline constexpr const char* kPhaseSettling = "grain settling (grains.settle_time)";
+
 struct DiskSet {  // plain disk list in SI (fixed obstacles or initial grains)
   std::vector<double> x, y, r;  // r: contact radius R
   std::vector<double> rh;       // radius the lattice sees (R * hydraulic factor for beds and grains)
@@ -67,6 +72,9 @@ class Simulation {
 
   // Throws InstabilityError with a diagnosis (called by the guard stage and by app at the end).
   void check_health();
+  // The fluid guard alone: "" when the lattice is healthy, else the diagnosis (time, cell, cause).
+  // app asks it when another part (the DEM) reports an instability, to name the part that failed.
+  std::string fluid_health() const;
 
   // Observers (called by app at output cadence).
   const FluidFields& compute_fields();  // derived fields on request only

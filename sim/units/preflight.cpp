@@ -7,6 +7,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "sim/lbm/guard.hpp"
+
 namespace je::units {
 
 using scene::Collision;
@@ -49,7 +51,79 @@ std::string fmt(double v, int prec = 4) {
   std::snprintf(b, sizeof b, "%.*g", prec, v);
   return b;
 }
+// A bound for a hint, rounded to 3 significant digits towards the safe side, so that "refine
+// dx to at most X" never prints the current dx (X is rounded down) and "raise ... to at least
+// Y" never prints the current value (Y is rounded up).
+std::string fmt_down(double v) {
+  if (!(v > 0)) return fmt(v, 3);
+  const double p = std::pow(10.0, std::floor(std::log10(v)) - 2);
+  return fmt(std::floor(v / p * (1 - 1e-12)) * p, 3);
+}
+std::string fmt_up(double v) {
+  if (!(v > 0)) return fmt(v, 3);
+  const double p = std::pow(10.0, std::floor(std::log10(v)) - 2);
+  return fmt(std::ceil(v / p * (1 + 1e-12)) * p, 3);
+}
 }  // namespace
+
+std::string format_bytes(double b) {
+  char out[64];
+  if (b >= 1e9) std::snprintf(out, sizeof out, "%.3g GB", b * 1e-9);
+  else std::snprintf(out, sizeof out, "%.3g MB", b * 1e-6);
+  return out;
+}
+
+void check_memory(const scene::SceneSpec& s, const Preflight& p, double available) {
+  const double need = p.memory.total();
+  if (!(available > 0) || need <= available) return;
+  std::string fix;
+  if (p.memory.lattice + p.memory.fields > 0.5 * need) {
+    // lattice and field memory scale as 1/dx^2
+    const double dx_fit = s.dx * std::sqrt(need / (0.8 * available));
+    fix = "coarsen domain.dx to at least " + fmt_up(dx_fit) + " m (memory falls as 1/dx^2) or shrink domain.size";
+  } else {
+    fix = "use fewer grains (a smaller bed or larger grains)";
+  }
+  throw InputError(s.file, "domain.dx",
+                   "the run needs about " + format_bytes(need) + " of memory (lattice " + format_bytes(p.memory.lattice) +
+                       ", fields " + format_bytes(p.memory.fields) + ", coupling " + format_bytes(p.memory.coupling) +
+                       ", DEM " + format_bytes(p.memory.dem) + ") but this machine has " + format_bytes(available) +
+                       " available: " + fix);
+}
+
+// Memory from the scene alone, before anything is allocated. Per cell (with the one-cell halo):
+// two copies of 9 populations (sizeof(T) each) and one flag byte (lbm/lattice.cpp); the derived
+// fields at output, 6 float arrays plus 3 float scratch arrays (simulation.cpp FluidPart::fields);
+// with moving grains one 4-byte owner per cell (coupling/moving_grains). Per disk: its links,
+// about 3 per boundary cell of its hydraulic perimeter pi D_h / dx at 20 bytes each (coupling/link.hpp)
+// with as much again for the compiled streams and covered-cell lists; per moving grain about
+// 1 kB of DEM state, neighbour and contact lists. Grains of a generated bed are counted from the
+// bed area at a packing fraction of 0.85.
+void estimate_memory(const scene::SceneSpec& s, const GrainRange& radii, Preflight& p) {
+  MemoryEstimate& m = p.memory;
+  const bool fluid = s.has(Effect::Fluid);
+  double n_moving = double(s.grains.list.size()), n_fixed = double(s.obstacles.size());
+  if (s.grains.mean_diameter > 0 && s.grains.bed_file.empty()) {
+    const double d = s.grains.mean_diameter, pd = s.grains.polydispersity;
+    const double dmin = 2 * d / (1 + pd), dmax = pd * dmin;
+    const double area = 0.25 * std::numbers::pi * (d * d + (dmax - dmin) * (dmax - dmin) / 12);
+    const double n = 0.85 * s.lx * s.grains.bed_height / area;
+    if (s.has(Effect::Grains)) n_moving += n;
+    else if (s.has(Effect::Obstacles) && s.obstacle_bed.empty()) n_fixed += n;
+  }
+  p.grain_count_estimate = n_moving;
+  if (fluid) {
+    const double cells = (std::round(s.lx / s.dx) + 2) * (std::round(s.ly / s.dx) + 2);
+    const double pop = s.fluid.precision == scene::Precision::Float ? 4 : 8;
+    m.lattice = cells * (18 * pop + 1);
+    m.fields = cells * 9 * 4;
+    const double rh = radii.rmean > 0 ? radii.rmean * s.grains.hydraulic_radius_factor : 0;
+    const double links_per_disk = 3 * std::max(1.0, 2 * std::numbers::pi * rh / s.dx) * 20 * 2;
+    if (s.has(Effect::Coupling)) m.coupling += cells * 4 + n_moving * links_per_disk;
+    if (s.has(Effect::Obstacles)) m.coupling += n_fixed * links_per_disk;
+  }
+  if (s.has(Effect::Grains)) m.dem = n_moving * 1024;
+}
 
 Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
   Preflight p;
@@ -63,13 +137,37 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
   if (fluid) {
     const auto& fl = s.fluid;
     p.scale = LatticeScale{s.dx, s.dx / fl.lattice_speed, fl.density};
+    {
+      // cell indices are 32-bit (int per axis, uint32 links): a larger lattice cannot be addressed
+      const double cx = std::round(s.lx / s.dx), cy = std::round(s.ly / s.dx);
+      if (cx > 1e9 || cy > 1e9 || (cx + 2) * (cy + 2) > 4.0e9)
+        throw InputError(f, "domain.dx",
+                         "domain.dx = " + fmt(s.dx, 4) + " m gives " + fmt(cx, 3) + " x " + fmt(cy, 3) + " = " +
+                             fmt(cx * cy, 3) + " cells, more than the 4e9 a lattice can address (and far more than "
+                             "any memory holds): coarsen domain.dx to at least " +
+                             fmt_up(std::sqrt(s.lx * s.ly / 1e8)) + " m (1e8 cells)");
+    }
     p.nx = int(std::lround(s.lx / s.dx));
     p.ny = int(std::lround(s.ly / s.dx));
     p.nu_lu = p.scale.to_lattice_viscosity(fl.viscosity);
     p.tau = 3 * p.nu_lu + 0.5;
     p.s_nu = 1 / p.tau;
-    for (auto& in : s.inlets) p.u_max = std::max(p.u_max, in.max_over(s.duration));
-    p.u_max = std::max(p.u_max, std::abs(fl.initial_velocity));
+    // the fastest prescribed speed, and what prescribes it (for the message)
+    auto faster = [&](double u, std::string what) {
+      if (u > p.u_max) {
+        p.u_max = u;
+        p.u_max_source = std::move(what);
+      }
+    };
+    for (std::size_t i = 0; i < s.inlets.size(); ++i)
+      faster(s.inlets[i].max_over(s.duration), "the peak of inlet " + std::to_string(i) + " over the run");
+    faster(std::abs(fl.initial_velocity), "fluid.initial_velocity");
+    if (s.has(Effect::Coupling))  // a grain drags the fluid at its surface speed |v| + |omega| R
+      for (std::size_t i = 0; i < s.grains.list.size(); ++i) {
+        const auto& g = s.grains.list[i];
+        faster(g.velocity.norm() + std::abs(g.angular_velocity) * g.radius,
+               "the surface speed |velocity| + |angular_velocity| radius of [[grain]] " + std::to_string(i));
+      }
     p.u_max_lu = p.scale.to_lattice_velocity(p.u_max);
     p.mach = p.u_max_lu * std::sqrt(3.0);
     p.re_grid = p.u_max_lu / p.nu_lu;
@@ -85,12 +183,14 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
                        "tau = " + fmt(p.tau, 6) + " <= 0.5: the lattice viscosity is not positive. Lower "
                        "fluid.lattice_speed to at most " + fmt(c_max, 3) + " m/s (tau = 0.51) or raise fluid.viscosity");
     }
-    if (p.mach >= 0.3) {
+    if (p.mach > kMaxMach) {
       double c_min = p.u_max * std::sqrt(3.0) / 0.1;
       throw InputError(f, "fluid.lattice_speed",
-                       "Mach number " + fmt(p.mach, 3) + " of the fastest inlet (" + fmt(p.u_max, 3) +
-                           " m/s) is >= 0.3: compressibility errors dominate and the run is unstable. Raise "
-                           "fluid.lattice_speed to at least " + fmt(c_min, 3) + " m/s (Ma = 0.1)");
+                       "Mach number " + fmt(p.mach, 3) + " of " + p.u_max_source + " (" + fmt(p.u_max, 3) +
+                           " m/s at fluid.lattice_speed = " + fmt(fl.lattice_speed, 4) + " m/s) is above the limit " +
+                           fmt(kMaxMach, 3) + " (the runtime guard stops a run at local Mach " +
+                           fmt(lbm::kGuardMachLimit, 3) + "; compressibility errors grow as Ma^2). Raise "
+                           "fluid.lattice_speed to at least " + fmt_up(c_min) + " m/s (Ma = 0.1)");
     }
     const double re_lim = max_grid_reynolds(fl.collision);
     if (p.re_grid > re_lim) {
@@ -105,17 +205,18 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
                            scene::name_of(fl.collision) + ": refine domain.dx to at most " + fmt(dx_max, 3) + " m" + alt);
     }
     if (p.mach > 0.1)
-      p.warnings.push_back("Mach " + fmt(p.mach, 3) + " > 0.1: compressibility error ~Ma^2 = " +
+      p.warnings.push_back("Mach " + fmt(p.mach, 3) + " of " + p.u_max_source + " > 0.1: compressibility error ~Ma^2 = " +
                            fmt(p.mach * p.mach, 2) + "; raise fluid.lattice_speed for accuracy");
     if (fl.collision == Collision::Bgk && p.tau < 0.55)
       p.warnings.push_back("BGK with tau = " + fmt(p.tau, 4) + " < 0.55 is close to its stability limit; "
                            "MRT (fluid.collision = \"mrt\") is more robust");
     for (std::size_t i = 0; i < s.inlets.size(); ++i) {
       double cells = s.inlets[i].width / s.dx;
-      if (cells < 3)
+      if (cells < 3 * (1 - 1e-9))  // 2.9999999 cells is 3 cells up to rounding
         throw InputError(f, "inlet.width",
-                         "inlet " + std::to_string(i) + " is " + fmt(cells, 3) + " cells wide (< 3): refine domain.dx to at most " +
-                             fmt(s.inlets[i].width / 3, 3) + " m or widen the inlet");
+                         "inlet " + std::to_string(i) + " is " + fmt(cells, 6) + " cells wide (< 3) at domain.dx = " +
+                             fmt(s.dx, 6) + " m: refine domain.dx to at most " + fmt_down(s.inlets[i].width / 3) +
+                             " m or widen the inlet to at least " + fmt_up(3 * s.dx) + " m");
     }
     if (fl.collision == Collision::Mrt) {
       p.s_e = fl.s_e;
@@ -135,9 +236,10 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
       add("s_nu", "MRT rate s_nu = 1/tau (stress)", p.s_nu, "");
     }
     if (fl.collision == Collision::Trt) add("trt_magic", "TRT magic parameter", fl.trt_magic, "");
-    add("u_max", "fastest inlet velocity over the run", p.u_max, "m/s");
-    add("u_max_lu", "fastest inlet velocity, lattice", p.u_max_lu, "dx/dt");
-    add("mach", "Mach number of the fastest inlet", p.mach, "");
+    add("u_max", "fastest prescribed speed over the run", p.u_max, "m/s");
+    add("u_max_lu", "fastest prescribed speed, lattice", p.u_max_lu, "dx/dt");
+    add("mach", "Mach number of the fastest prescribed speed", p.mach, "");
+    add("mach_limit", "Mach limit (preflight; guard stops at 0.35)", kMaxMach, "");
     add("re_jet", "jet Reynolds number U b / nu", p.re_jet, "");
     add("re_grid", "grid Reynolds number u dx / nu", p.re_grid, "");
     add("lbm_steps", "LBM steps", p.lbm_steps, "");
@@ -150,13 +252,25 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
       if (fluid) {
         add("cells_per_diameter", "cells per smallest grain diameter", p.cells_per_diameter, "");
         add("cells_per_hydraulic_diameter", "cells per smallest hydraulic diameter", p.cells_per_hydraulic_diameter, "");
-        if (p.cells_per_hydraulic_diameter < 4)
+        // Refused only where it is meaningless (a grain can cover no lattice node); a coarse but
+        // meaningful resolution is the user's choice (the paper ran its 1 mm grains at 2.8 cells per
+        // hydraulic diameter) and gets a warning with what is known of its error.
+        const double dh_min = 2 * radii.rmin * s.grains.hydraulic_radius_factor;
+        if (p.cells_per_hydraulic_diameter < kMinCellsPerHydraulicDiameter)
           throw InputError(f, "domain.dx",
                            "only " + fmt(p.cells_per_hydraulic_diameter, 3) +
-                               " cells across the smallest hydraulic diameter: refine domain.dx to at most " +
-                               fmt(2 * radii.rmin * s.grains.hydraulic_radius_factor / 6, 3) + " m");
-        if (p.cells_per_hydraulic_diameter < 8)
-          p.warnings.push_back("fewer than 8 cells per hydraulic diameter: forces carry ~10 % error");
+                               " cells across the smallest hydraulic diameter (" + fmt(dh_min, 3) +
+                               " m): below the cell diagonal (1.41 cells) a grain can lie between lattice nodes and "
+                               "cover none, so the fluid does not see it. Refine domain.dx to at most " +
+                               fmt_down(dh_min / 4) + " m (4 cells) or raise grains.hydraulic_radius_factor");
+        if (p.cells_per_hydraulic_diameter < 10)
+          p.warnings.push_back(
+              "only " + fmt(p.cells_per_hydraulic_diameter, 3) +
+              " cells across the smallest hydraulic diameter: grain forces are under-resolved. No error has been "
+              "measured at this resolution; the coarsest measured case, the cylinder drag benchmark of Schaefer & "
+              "Turek (1996) at 10 cells per diameter, is off by +0.31 % (Bouzidi walls) and +1.75 % (simple bounce-back) "
+              "and the error grows as the cells per diameter fall (+0.06 % / +1.01 % at 20 cells). For accuracy refine "
+              "domain.dx to at most " + fmt_down(dh_min / 10) + " m (10 cells)");
       }
     }
   }
@@ -176,6 +290,28 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
       throw InputError(f, "grains.eta_n", "normal damping is overcritical (zeta = " + fmt(zeta, 3) +
                                               "): contacts never rebound; lower grains.eta_n below " +
                                               fmt(2 * std::sqrt(ct.kn * m_star), 3));
+    if (s.grains.mean_diameter > 0 && s.grains.bed_file.empty() && s.grains.bed_height > 0) {
+      // A generated bed is deposited dry under g (dem/bed.cpp): a bottom contact carries the
+      // column above it, F ~ rho_s phi H D g per unit depth (phi ~ 0.82), so its overlap is
+      // delta/R ~ 2 rho_s phi H g / kn. The falling grains' impacts and the force chains carry
+      // several times that: measured on erosion_onset.toml's bed (H = 0.02 m, rho_s = 2230 kg/m^3),
+      // kn = 8e3 (mean 0.09 R) reaches the DEM guard's 0.5 R during deposition, kn = 1e4 (0.072 R)
+      // deposits. Refused above a mean of 0.075 R; the fix names kn for a mean of 5 % of R.
+      const double g = 9.81, phi = 0.82;
+      const double ratio = 2 * s.grains.density * phi * s.grains.bed_height * g / ct.kn;
+      if (ratio > 0.075)
+        throw InputError(f, "grains.kn",
+                         "grains.kn = " + fmt(ct.kn, 4) + " N/m per m is too soft for the generated bed: under its own "
+                         "weight (bed_height " + fmt(s.grains.bed_height, 3) + " m) the bottom contacts would overlap by about " +
+                             fmt(ratio, 2) + " R on average, and the deposition then reaches the DEM's limit of 0.5 R in places (measured: refused above 0.075 R). Raise grains.kn to at least " +
+                             fmt_up(2 * s.grains.density * phi * s.grains.bed_height * g / 0.05) +
+                             " N/m per m (5 % of R) or lower grains.bed_height");
+    }
+    if (fluid && s.has(Effect::Coupling) && s.grains.density < s.fluid.density)
+      p.warnings.push_back("grains.density = " + fmt(s.grains.density, 4) + " kg/m^3 is below fluid.density = " +
+                           fmt(s.fluid.density, 4) + " kg/m^3: the grains are lighter than the fluid; the explicit "
+                           "coupling (fluid force of one step applied in the next) can go unstable for such grains "
+                           "(added-mass instability), whatever the lattice speed");
     const double omega0 = std::sqrt(ct.kn / m_star);
     p.dem_contact_time = std::numbers::pi / (omega0 * std::sqrt(1 - zeta * zeta));
     p.dem_stability_dt = 2 / omega0 * (std::sqrt(1 + zeta * zeta) - zeta);  // damped oscillator, explicit
@@ -209,6 +345,8 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
     if (p.subcycles) add("dem_subcycles", "DEM sub-cycles per LBM step", p.subcycles, "");
     add("dem_steps", "DEM steps", p.dem_steps, "");
   }
+  estimate_memory(s, radii, p);
+  add("memory_estimate", "memory estimate (lattice, fields, links, DEM)", p.memory.total(), "bytes");
   return p;
 }
 

@@ -25,17 +25,38 @@ struct Row {
   std::string unit;
 };
 
+// Mach limits. The guard (lbm/guard.hpp) stops a run whose local Mach number anywhere reaches
+// lbm::kGuardMachLimit = 0.35; preflight refuses a scene whose fastest prescribed speed (inlet peak
+// over the run, fluid.initial_velocity, or an explicit grain's surface speed |v| + |omega| R)
+// reaches kMaxMach = 0.25. The margin (x 1.4) is room for the flow to be locally faster than
+// what is prescribed (a jet's core near the nozzle, the flow between grains) without an accepted
+// run being stopped at the same number it was accepted with.
+inline constexpr double kMaxMach = 0.25;
+
+// Cells across the smallest hydraulic diameter below which a grain can fall between lattice
+// nodes and cover none (a disk covers a node wherever it lies only if its diameter is at least
+// the cell diagonal sqrt(2) dx): the fluid does not see it, the coupling is meaningless.
+inline constexpr double kMinCellsPerHydraulicDiameter = 1.4142135623730951;
+
+struct MemoryEstimate {  // bytes, estimated from the scene before anything is allocated
+  double lattice = 0, fields = 0, coupling = 0, dem = 0;
+  double total() const { return lattice + fields + coupling + dem; }
+};
+
 struct Preflight {
   LatticeScale scale;
   int nx = 0, ny = 0;
   double tau = 0, nu_lu = 0;
   double s_e = 0, s_eps = 0, s_q = 0, s_nu = 0;  // MRT rates (if MRT)
-  double u_max = 0, u_max_lu = 0, mach = 0;      // fastest inlet over the run
+  double u_max = 0, u_max_lu = 0, mach = 0;      // fastest prescribed speed over the run
+  std::string u_max_source;                      // what sets u_max ("inlet 0", "fluid.initial_velocity", ...)
   double re_jet = 0, re_grid = 0;                // U b / nu; u_lu / nu_lu
   double cells_per_diameter = 0, cells_per_hydraulic_diameter = 0;
   double dem_contact_time = 0, dem_stability_dt = 0, dem_dt = 0;
   int subcycles = 0;
   double lbm_steps = 0, dem_steps = 0;
+  MemoryEstimate memory;
+  double grain_count_estimate = 0;
   std::vector<Row> rows;
   std::vector<std::string> warnings;
 };
@@ -57,5 +78,10 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii);
 inline Preflight preflight(const scene::SceneSpec& s) { return preflight(s, grain_range(s)); }
 
 std::string format_table(const Preflight& p);
+
+// Refuses (InputError, key domain.dx) a run whose estimated memory exceeds `available_bytes`,
+// naming both and the cell size that would fit. available_bytes <= 0: unknown, nothing checked.
+void check_memory(const scene::SceneSpec& s, const Preflight& p, double available_bytes);
+std::string format_bytes(double bytes);
 
 }  // namespace je::units

@@ -1,5 +1,6 @@
 // The jeterosion command line end to end: exit codes, refusals that write nothing, the free-jet
 // reduced validation, the fixed-bed reduced run, summary.json, and re-rendering from snapshots.
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -94,6 +95,10 @@ TEST_CASE("an existing output folder is refused without --force and kept", "[int
   { std::ofstream(out + "/keep.txt") << "mine"; }
   CHECK(run("run " + kScenes + "grain_pile.toml --out " + out + " --quiet") == 2);
   CHECK(fs::exists(out + "/keep.txt"));
+  // --force replaces only a run folder (one with the run marker): this one is the user's
+  CHECK(run("run " + kScenes + "grain_pile.toml --out " + out + " --quiet --force") == 2);
+  CHECK(fs::exists(out + "/keep.txt"));
+  { std::ofstream(out + "/.jeterosion_run") << "marker"; }
   CHECK(run("run " + kScenes + "grain_pile.toml --out " + out + " --quiet --force") == 0);
   CHECK(!fs::exists(out + "/keep.txt"));
   CHECK(fs::exists(out + "/summary.json"));
@@ -138,4 +143,171 @@ TEST_CASE("render of a folder without snapshots is a clear error", "[integration
   std::string err;
   CHECK(run("render " + out, &err) == 2);
   CHECK(err.find("snapshots") != std::string::npos);
+}
+
+// ---- issue 12: hostile command lines and run folders (each case a tiny scene, a few seconds) ----
+namespace {
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+// A 1 s grains-only scene (no lattice): the cheapest complete run.
+const std::string kPile = kScenes + "grain_pile.toml --set scene.duration=0.02";
+}  // namespace
+
+TEST_CASE("--threads outside 1..4x hardware threads exits 2, never a signal", "[integration]") {
+  std::string err;
+  for (const char* t : {"0", "-1", "100000", "abc"}) {
+    CHECK(run("run " + kPile + " --out " + tmpdir("threads") + " --quiet --threads " + t, &err) == 2);
+    CHECK(err.find("thread count must be an integer from 1 to") != std::string::npos);
+  }
+  CHECK(run("run " + kPile + " --out " + tmpdir("threads1") + " --quiet --threads 1") == 0);
+}
+
+TEST_CASE("--force replaces only a folder with the run marker; a file or a foreign folder is kept", "[integration]") {
+  std::string err;
+  // a plain file
+  std::string file = tmpdir("force_file");
+  { std::ofstream(file) << "precious"; }
+  CHECK(run("run " + kPile + " --out " + file + " --quiet --force", &err) == 2);
+  CHECK(err.find("not a folder") != std::string::npos);
+  CHECK(slurp(file) == "precious");
+  // a folder this program did not write
+  std::string foreign = tmpdir("force_foreign");
+  fs::create_directories(foreign);
+  { std::ofstream(foreign + "/thesis.tex") << "mine"; }
+  CHECK(run("run " + kPile + " --out " + foreign + " --quiet --force", &err) == 2);
+  CHECK(err.find(".jeterosion_run") != std::string::npos);
+  CHECK(fs::exists(foreign + "/thesis.tex"));
+  // a run folder: marker written at the start of every run, and --force replaces it
+  std::string mine = tmpdir("force_mine");
+  REQUIRE(run("run " + kPile + " --out " + mine + " --quiet") == 0);
+  CHECK(fs::exists(mine + "/.jeterosion_run"));
+  { std::ofstream(mine + "/stale.txt") << "old"; }
+  CHECK(run("run " + kPile + " --out " + mine + " --quiet --force") == 0);
+  CHECK(!fs::exists(mine + "/stale.txt"));
+  CHECK(fs::exists(mine + "/.jeterosion_run"));
+  fs::remove(file);
+}
+
+TEST_CASE("--out below a plain file exits 2 with a message", "[integration]") {
+  std::string file = tmpdir("out_parent");
+  { std::ofstream(file) << "x"; }
+  std::string err;
+  CHECK(run("run " + kPile + " --out " + file + "/sub/run --quiet", &err) == 2);
+  CHECK(err.find("is a plain file") != std::string::npos);
+  CHECK(err.find("internal error") == std::string::npos);
+  fs::remove(file);
+}
+
+TEST_CASE("non-finite domain size and a lattice too large for memory are refused by check (exit 2)", "[integration]") {
+  std::string err;
+  CHECK(run("check " + kScenes + "free_jet_ci.toml --set 'domain.size=[0.06,nan]'", &err) == 2);
+  CHECK(err.find("finite") != std::string::npos);
+  CHECK(run("run " + kScenes + "free_jet_ci.toml --out " + tmpdir("inf") + " --set 'domain.size=[inf,0.05]'", &err) == 2);
+  // 1.2e8 cells x 181 bytes = 22 GB; 3e11 cells cannot even be addressed
+  CHECK(run("check " + kScenes + "free_jet_ci.toml --set domain.dx=1e-7", &err) == 2);
+  CHECK(err.find("coarsen domain.dx") != std::string::npos);
+  CHECK(run("check " + kScenes + "free_jet_ci.toml", &err) == 0);
+  CHECK(err.find("memory estimate:") != std::string::npos);
+}
+
+TEST_CASE("a directory as the scene is named as such (exit 2)", "[integration]") {
+  std::string err;
+  CHECK(run("check " + kScenes, &err) == 2);
+  CHECK(err.find("is a directory") != std::string::npos);
+}
+
+TEST_CASE("series are on disk as the run goes: a SIGKILLed run keeps them; render falls back to last_good", "[integration]") {
+  // free_jet_ci for 0.3 s simulated (a few seconds wall); killed after its first outputs
+  std::string out = tmpdir("killed");
+  const std::string cmd = kBin + " run " + kScenes + "free_jet_ci.toml --out " + out +
+                          " --quiet --threads 1 --set scene.duration=2 --set output.every=0.01 "
+                          "--set 'output.series=[\"inlet\"]' --set 'output.frames=[]' > /dev/null 2>&1";
+  pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), (char*)nullptr);
+    ::_exit(127);
+  }
+  // wait until the series has at least 3 data rows (t = 0, 0.01, 0.02 s) and a last_good snapshot
+  bool have = false;
+  for (int i = 0; i < 400 && !have; ++i) {
+    ::usleep(50000);
+    std::ifstream f(out + "/series/inlet.csv");
+    int lines = 0;
+    for (std::string l; std::getline(f, l);) ++lines;
+    have = lines >= 4 && fs::exists(out + "/snapshots/last_good.jesnap");
+  }
+  ::kill(pid, SIGKILL);
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  REQUIRE(have);
+  CHECK(WIFSIGNALED(st));
+  CHECK(!fs::exists(out + "/summary.json"));  // it was killed before the end
+  const std::string csv = slurp(out + "/series/inlet.csv");
+  CHECK(csv.rfind("t_s,", 0) == 0);
+  // render RUNDIR without snap_* files uses last_good.jesnap
+  std::string err;
+  CHECK(run("render " + out + " --field speed --out " + out + "/rerender", &err) == 0);
+  CHECK(fs::exists(out + "/rerender/last_good_speed.png"));
+}
+
+TEST_CASE("no state is written after the guard has seen it go bad; the diagnosis names the fluid", "[integration]") {
+  // A periodic box accelerated by a uniform body force a: u = a t exactly, so the local Mach
+  // number a t sqrt(3) / c crosses the guard's 0.35 at t* = 0.35 c / (sqrt(3) a) = 0.2021 s.
+  // Outputs every 0.0137 s fall between the plan's guard checks (every 200 steps = 0.02 s): the
+  // output at 0.2055 s sees Ma > 0.35 and must not be written.
+  std::string scene = tmpdir("accel") + ".toml";
+  {
+    std::ofstream f(scene);
+    f << "[scene]\nname = \"accel\"\neffects = [\"fluid\"]\nduration = 0.5\n"
+         "[domain]\nsize = [0.02, 0.02]\ndx = 1e-3\n"
+         "[fluid]\ndensity = 1000.0\nviscosity = 1e-3\nlattice_speed = 10.0\nbody_force = [10.0, 0.0]\n"
+         "[boundary]\nleft = \"periodic\"\nright = \"periodic\"\nbottom = \"periodic\"\ntop = \"periodic\"\n"
+         "[output]\nevery = 0.0137\nseries = [\"mass\"]\nframes = [\"speed\"]\nframe_width = 64\nframe_height = 64\n";
+  }
+  std::string out = tmpdir("accel_run"), err;
+  CHECK(run("run " + scene + " --out " + out + " --quiet", &err) == 3);
+  const std::string summary = slurp(out + "/summary.json");
+  CHECK(summary.find("\"failed_part\": \"fluid\"") != std::string::npos);
+  CHECK(summary.find("\"phase\": \"run\"") != std::string::npos);
+  std::ifstream csv(out + "/series/inlet.csv");
+  std::string line, last;
+  int rows = -1;  // header
+  while (std::getline(csv, line))
+    if (!line.empty() && line[0] != '#') {
+      last = line;
+      ++rows;
+    }
+  const double t_last = std::atof(last.c_str());
+  CHECK(t_last < 0.2021);
+  CHECK(t_last > 0.18);  // 0.1918 s, the last output before t*
+  int frames = 0;
+  for (auto& e : fs::directory_iterator(out + "/frames"))
+    if (e.path().filename().string().rfind("speed_", 0) == 0) ++frames;
+  CHECK(frames == rows);  // one frame per series row: none of the bad state
+  fs::remove(scene);
+}
+
+TEST_CASE("an instability while the scene is built gives a run folder and summary.json naming the phase", "[integration]") {
+  // a grain launched at 20 m/s into the bottom wall during grains.settle_time: overlap > 0.5 R
+  std::string scene = tmpdir("launch") + ".toml";
+  {
+    std::ofstream f(scene);
+    f << "[scene]\nname = \"launch\"\neffects = [\"grains\", \"gravity\"]\nduration = 0.01\n"
+         "[domain]\nsize = [0.02, 0.02]\ndx = 2e-4\n"
+         "[[grain]]\ncenter = [0.01, 0.0015]\nradius = 1e-3\nvelocity = [0.0, -20.0]\n"
+         "[grains]\nsettle_time = 0.01\n";
+  }
+  std::string out = tmpdir("launch_run"), err;
+  CHECK(run("run " + scene + " --out " + out + " --quiet", &err) == 3);
+  CHECK(err.find("during grain settling") != std::string::npos);
+  const std::string summary = slurp(out + "/summary.json");
+  CHECK(summary.find("\"phase\": \"grain settling (grains.settle_time)\"") != std::string::npos);
+  CHECK(summary.find("\"status\": \"unstable\"") != std::string::npos);
+  CHECK(fs::exists(out + "/.jeterosion_run"));
+  fs::remove(scene);
 }

@@ -148,3 +148,76 @@ TEST_CASE("overrides apply with the same validation", "[unit]") {
   CHECK(s.fluid.collision == Collision::Bgk);
   CHECK(s.dx == Approx(4e-4));
 }
+
+// ---- issue 12: hostile inputs caught at parse time, with file:line ----
+static const char* kGrains = R"(
+[scene]
+name = "g"
+effects = ["grains"]
+duration = 0.1
+[domain]
+size = [0.02, 0.02]
+dx = 2e-4
+[[grain]]
+center = [0.005, 0.005]
+radius = 1e-3
+[[grain]]
+center = [0.015, 0.015]
+radius = 1e-3
+)";
+
+TEST_CASE("non-finite numbers anywhere in a scene or --set are refused at check time", "[unit]") {
+  auto e = fail_with(kBase, {"domain.size=[0.06,nan]"});
+  CHECK(e.where == "--set domain.size=[0.06,nan]");
+  CHECK(std::string(e.what()).find("finite") != std::string::npos);
+  e = fail_with(kBase, {"domain.size=[inf,0.05]"});
+  CHECK(std::string(e.what()).find("finite") != std::string::npos);
+  e = fail_with(kBase, {"fluid.viscosity=nan"});
+  CHECK(e.key == "fluid.viscosity");
+  // in the file itself: named with its line, also in a list the reader never asks for as a number
+  e = fail_with(std::string(kBase) + "[analysis]\nprofile_heights = [0.001, -inf]\n");
+  CHECK(e.where == "s.toml:22");
+  CHECK(std::string(e.what()).find("finite") != std::string::npos);
+  e = fail_with(std::string(kBase) + "[output]\nevery = nan\n");
+  CHECK(e.key == "output.every");
+}
+
+TEST_CASE("two [[grain]] overlapping by more than 0.1 of the smaller radius: both named with their lines", "[unit]") {
+  // 0.1 mm apart with R = 1 mm: overlap 1.9 R (issue 12 case 5)
+  auto e = fail_with(kGrains, {"grain.1.center=[0.0051, 0.005]"});
+  const std::string m = e.what();
+  CHECK(m.find("[[grain]] 0 (s.toml:9)") != std::string::npos);
+  CHECK(m.find("[[grain]] 1 (") != std::string::npos);
+  CHECK(m.find("1.9 of the smaller radius") != std::string::npos);
+  CHECK(e.key == "grain[1].center");
+  // touching with a small overlap (a settled contact, 5 % of R) is accepted
+  CHECK_NOTHROW(parse_scene_text(kGrains, "s.toml", {"grain.1.center=[0.00695, 0.005]"}));
+}
+
+TEST_CASE("restitution below the contact law's range is refused with file and line", "[unit]") {
+  auto e = fail_with(std::string(kGrains) + "[grains]\nrestitution = 1e-6\n");
+  CHECK(e.key == "grains.restitution");
+  CHECK(e.where == "s.toml:16");
+}
+
+TEST_CASE("a generated bed too wide for the domain is refused with the scene's key", "[unit]") {
+  auto e = fail_with(std::string(kGrains) + "[grains]\nmean_diameter = 0.006\nbed_height = 0.01\n", {});
+  CHECK(e.key == "grains.mean_diameter");
+  CHECK(e.where.rfind("s.toml:", 0) == 0);
+}
+
+TEST_CASE("a directory given as the scene says so", "[unit]") {
+  try {
+    load_scene(JE_SOURCE_DIR);
+    FAIL("expected an InputError");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()).find("is a directory") != std::string::npos);
+  }
+}
+
+TEST_CASE("friction above 1 is refused up front with the reason (issue 12 case 4)", "[unit]") {
+  auto e = fail_with(std::string(kGrains) + "[grains]\nfriction = 10.0\n");
+  CHECK(e.key == "grains.friction");
+  CHECK(std::string(e.what()).find("grains.friction <= 1") != std::string::npos);
+  CHECK_NOTHROW(parse_scene_text(std::string(kGrains) + "[grains]\nfriction = 1.0\n", "s.toml"));
+}

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include "sim/scene/parse.hpp"
+#include "sim/lbm/guard.hpp"
 #include "sim/units/preflight.hpp"
 
 using namespace je;
@@ -62,4 +63,118 @@ TEST_CASE("tau = 0.501 with BGK is refused; with MRT the message names the limit
   } catch (const InputError& e) {
     CHECK(std::string(e.what()).find("stability limit 60 of mrt") != std::string::npos);
   }
+}
+
+// ---- issue 12 and issue 11 item 7 ----
+TEST_CASE("preflight's Mach limit lies below the guard's, and both are stated", "[unit]") {
+  // issue 12 case 3: Ma 0.29 was accepted and then stopped by the guard at local Ma 0.302
+  CHECK(units::kMaxMach < lbm::kGuardMachLimit / 1.3);
+  auto s = scene::load_scene(scene_path("free_jet_ci.toml"), {"fluid.lattice_speed=3.58353"});
+  try {
+    units::preflight(s);
+    FAIL("expected refusal");
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    CHECK(m.find("above the limit 0.25") != std::string::npos);
+    CHECK(m.find("local Mach 0.35") != std::string::npos);
+    CHECK(m.find("of the peak of inlet 0") != std::string::npos);
+  }
+}
+
+TEST_CASE("the Mach refusal names what sets the speed: initial_velocity, a [[grain]]", "[unit]") {
+  auto s = scene::load_scene(scene_path("free_jet_ci.toml"), {"fluid.initial_velocity=5"});
+  try {
+    units::preflight(s);
+    FAIL("expected refusal");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()).find("of fluid.initial_velocity") != std::string::npos);
+    CHECK(std::string(e.what()).find("fastest inlet") == std::string::npos);
+  }
+  // a grain launched at 5 m/s in a coupled scene is in the Mach check (issue 12 case 11)
+  auto g = scene::load_scene(scene_path("erosion_onset.toml"));
+  g.grains.list.push_back({{0.02, 0.03}, {5.0, 0.0}, 1e-3, 0.0});
+  try {
+    units::preflight(g);
+    FAIL("expected refusal");
+  } catch (const InputError& e) {
+    CHECK(std::string(e.what()).find("[[grain]] 0") != std::string::npos);
+  }
+}
+
+TEST_CASE("an inlet of 2.9999999 cells is 3 cells; a refused one never quotes the current dx as the fix", "[unit]") {
+  // free_jet_ci: dx = 4.6e-4 m; 3 dx = 1.38e-3 m
+  CHECK_NOTHROW(units::preflight(scene::load_scene(scene_path("free_jet_ci.toml"), {"inlet.width=1.3799999999e-3"})));
+  auto s = scene::load_scene(scene_path("free_jet_ci.toml"), {"inlet.width=1.3799e-3"});
+  try {
+    units::preflight(s);
+    FAIL("expected refusal");
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    CHECK(m.find("at most 0.00046 m") == std::string::npos);
+    CHECK(m.find("at most 0.000459 m") != std::string::npos);
+  }
+}
+
+TEST_CASE("coarse grains are a warning with what is known of the error, not a refusal (issue 11 item 7)", "[unit]") {
+  // the paper's own resolution for 1 mm grains: dx = 0.23 mm, 2.78 cells per hydraulic diameter
+  auto s = scene::load_scene(scene_path("erosion_onset.toml"),
+                             {"grains.mean_diameter=1e-3", "domain.dx=2.3e-4", "grains.polydispersity=1.5"});
+  units::Preflight p;
+  REQUIRE_NOTHROW(p = units::preflight(s));
+  CHECK(p.cells_per_hydraulic_diameter == Approx(2.78).epsilon(0.01));
+  bool warned = false;
+  for (auto& w : p.warnings)
+    if (w.find("2.78 cells across the smallest hydraulic diameter") != std::string::npos &&
+        w.find("+0.31 %") != std::string::npos && w.find("No error has been measured") != std::string::npos)
+      warned = true;
+  CHECK(warned);
+  // meaningless: a grain that can fall between lattice nodes (below the cell diagonal) is refused
+  s.grains.hydraulic_radius_factor = 0.3;  // 1.04 cells
+  try {
+    units::preflight(s);
+    FAIL("expected refusal");
+  } catch (const InputError& e) {
+    CHECK(e.key == "domain.dx");
+    CHECK(std::string(e.what()).find("cover none") != std::string::npos);
+  }
+}
+
+TEST_CASE("memory is estimated from the scene and refused above what is available", "[unit]") {
+  auto s = scene::load_scene(scene_path("free_jet_ci.toml"));
+  auto p = units::preflight(s);
+  // lattice: (nx+2)(ny+2) cells x (18 doubles + 1 flag byte)
+  const double cells = double(p.nx + 2) * (p.ny + 2);
+  CHECK(p.memory.lattice == Approx(cells * 145));
+  CHECK(p.memory.total() > p.memory.lattice);
+  CHECK_NOTHROW(units::check_memory(s, p, 64e9));
+  try {
+    units::check_memory(s, p, p.memory.total() / 10);
+    FAIL("expected refusal");
+  } catch (const InputError& e) {
+    CHECK(e.key == "domain.dx");
+    CHECK(std::string(e.what()).find("coarsen domain.dx to at least") != std::string::npos);
+  }
+  // dx = 1e-7 m: 3e11 cells, 4e13 bytes (issue 12 case 7)
+  auto big = scene::load_scene(scene_path("free_jet_ci.toml"), {"domain.dx=1e-7"});
+  try {
+    units::preflight(big);
+    FAIL("expected refusal");
+  } catch (const InputError& e) {
+    CHECK(e.key == "domain.dx");
+  }
+  auto large = scene::load_scene(scene_path("free_jet_ci.toml"), {"domain.dx=5e-6"});  // 1.3e8 cells
+  CHECK_THROWS_AS(units::check_memory(large, units::preflight(large), 8e9), InputError);
+}
+
+TEST_CASE("a contact stiffness too soft for the generated bed's weight is refused with the kn to use", "[unit]") {
+  // issue 12 case 4: kn = 1.1e3 made the deposition stop at overlap 0.5 R
+  auto s = scene::load_scene(scene_path("erosion_onset.toml"), {"grains.kn=1.1e3"});
+  try {
+    units::preflight(s);
+    FAIL("expected refusal");
+  } catch (const InputError& e) {
+    CHECK(e.key == "grains.kn");
+    CHECK(std::string(e.what()).find("Raise grains.kn to at least") != std::string::npos);
+  }
+  CHECK_NOTHROW(units::preflight(scene::load_scene(scene_path("erosion_onset.toml"))));
 }
