@@ -623,7 +623,11 @@ SceneSpec build_spec(const toml::table& root, const Ctx& c) {
   o.arrows = out.boolean("arrows", false);
   o.frame_width = int(out.integer("frame_width", 1024, 64, 8192));
   o.frame_height = int(out.integer("frame_height", 768, 64, 8192));
-  for (double id : out.numbers("track")) o.track.push_back(std::uint32_t(id));
+  for (double id : out.numbers("track")) {
+    if (!(id >= 0 && id < 4294967295.0 && id == std::floor(id)))
+      out.fail("track", "'output.track' entries must be grain ids (integers >= 0), got " + std::to_string(id));
+    o.track.push_back(std::uint32_t(id));
+  }
   const std::vector<std::string> field_names = {"speed", "pressure", "vorticity", "shear"};
   for (auto* list : {&o.fields, &o.frames})
     for (auto& f : *list)

@@ -157,7 +157,7 @@ std::string slurp(const std::string& path) {
 const std::string kPile = kScenes + "grain_pile.toml --set scene.duration=0.02";
 }  // namespace
 
-TEST_CASE("--threads outside 1..4x hardware threads exits 2, never a signal", "[integration]") {
+TEST_CASE("run --threads outside 1..4x hardware threads exits 2, never a signal", "[integration]") {
   std::string err;
   for (const char* t : {"0", "-1", "100000", "abc"}) {
     CHECK(run("run " + kPile + " --out " + tmpdir("threads") + " --quiet --threads " + t, &err) == 2);
@@ -166,7 +166,7 @@ TEST_CASE("--threads outside 1..4x hardware threads exits 2, never a signal", "[
   CHECK(run("run " + kPile + " --out " + tmpdir("threads1") + " --quiet --threads 1") == 0);
 }
 
-TEST_CASE("--force replaces only a folder with the run marker; a file or a foreign folder is kept", "[integration]") {
+TEST_CASE("run --force replaces only a folder with the run marker; a file or a foreign folder is kept", "[integration]") {
   std::string err;
   // a plain file
   std::string file = tmpdir("force_file");
@@ -192,7 +192,7 @@ TEST_CASE("--force replaces only a folder with the run marker; a file or a forei
   fs::remove(file);
 }
 
-TEST_CASE("--out below a plain file exits 2 with a message", "[integration]") {
+TEST_CASE("run --out below a plain file exits 2 with a message", "[integration]") {
   std::string file = tmpdir("out_parent");
   { std::ofstream(file) << "x"; }
   std::string err;

@@ -221,3 +221,10 @@ TEST_CASE("friction above 1 is refused up front with the reason (issue 12 case 4
   CHECK(std::string(e.what()).find("grains.friction <= 1") != std::string::npos);
   CHECK_NOTHROW(parse_scene_text(std::string(kGrains) + "[grains]\nfriction = 1.0\n", "s.toml"));
 }
+
+TEST_CASE("output.track entries must be grain ids", "[unit]") {
+  auto e = fail_with(std::string(kGrains) + "[output]\ntrack = [1e20]\n");
+  CHECK(e.key == "output.track");
+  e = fail_with(std::string(kGrains) + "[output]\ntrack = [-1]\n");
+  CHECK(e.key == "output.track");
+}
