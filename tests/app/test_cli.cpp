@@ -311,3 +311,48 @@ TEST_CASE("an instability while the scene is built gives a run folder and summar
   CHECK(fs::exists(out + "/.jeterosion_run"));
   fs::remove(scene);
 }
+
+namespace {
+std::string box_scene(const std::string& name) {
+  // one grain in still fluid in a closed 1 cm box, dx = 0.2 mm, c = 10 m/s (dt = 2e-5 s)
+  std::string scene = tmpdir(name) + ".toml";
+  std::ofstream f(scene);
+  f << "[scene]\nname = \"box\"\neffects = [\"fluid\", \"grains\", \"coupling\"]\nduration = 0.002\n"
+       "[domain]\nsize = [0.01, 0.01]\ndx = 2e-4\n"
+       "[fluid]\ndensity = 1000.0\nviscosity = 1e-5\nlattice_speed = 10.0\n"
+       "[[grain]]\ncenter = [0.005, 0.005]\nradius = 1e-3\n[grains]\ndensity = 2500.0\n";
+  return scene;
+}
+}  // namespace
+
+TEST_CASE("the coupling guard reports a grain's speed in m/s at the run's dx and dt", "[integration]") {
+  // issue 12 case 11: the message said "(0.5 m/s at dx = 1 m, dt = 1 s)"
+  std::string scene = box_scene("guard_si"), err;
+  CHECK(run("run " + scene + " --out " + tmpdir("guard_si_run") +
+                " --quiet --set 'grain.velocity=[1.2,0.0]' --set coupling.max_cell_fraction=0.1",
+            &err) == 3);
+  CHECK(err.find("(1 m/s at dx = 0.0002 m, dt = 2e-05 s)") != std::string::npos);
+  CHECK(err.find("numerical instability (grains)") != std::string::npos);
+  // a [[grain]] at 5 m/s is in the preflight Mach check: refused before anything runs
+  CHECK(run("check " + scene + " --set 'grain.velocity=[5.0,0.0]'", &err) == 2);
+  CHECK(err.find("[[grain]] 0") != std::string::npos);
+  fs::remove(scene);
+}
+
+TEST_CASE("check's memory estimate is within 25 % of what a run allocates", "[integration]") {
+  for (const std::string scene : {kScenes + "jet_fixed_bed_ci.toml", box_scene("mem")}) {
+    std::string err;
+    REQUIRE(run("check " + scene, &err) == 0);
+    const auto k = err.find("memory estimate (lattice, fields, links, DEM)");
+    REQUIRE(k != std::string::npos);
+    const double estimate = std::atof(err.c_str() + k + 46);
+    std::string out = tmpdir("mem_run");
+    REQUIRE(run("run " + scene + " --out " + out + " --quiet --set scene.duration=0.0005") == 0);
+    const std::string js = slurp(out + "/summary.json");
+    const auto t = js.find("\"total\": ", js.find("\"memory_bytes\""));
+    REQUIRE(t != std::string::npos);
+    const double actual = std::atof(js.c_str() + t + 9);
+    CHECK(actual > 1e5);
+    CHECK(estimate == Approx(actual).epsilon(0.25));
+  }
+}
