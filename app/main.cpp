@@ -1,5 +1,6 @@
 // jeterosion: command line. Subcommands are wired here; each lives in its own app/ file.
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstdio>
 #include <algorithm>
 #include <cstdlib>
@@ -39,6 +40,8 @@ static CLI::Validator thread_count() {
 }
 
 int main(int argc, char** argv) {
+  // `jeterosion check SCENE | head -1`: a closed pipe is an error on write, not a signal death
+  std::signal(SIGPIPE, SIG_IGN);
   CLI::App app{"jeterosion: 2D DEM-LBM simulator of erosion onset under an impinging jet.\n" + std::string(kExitCodes),
                "jeterosion"};
   app.set_version_flag("--version", std::string("jeterosion ") + JE_VERSION);

@@ -35,6 +35,15 @@ int bed_main(const BedOptions& o) {
                                                       "grains.polydispersity and grains.bed_height");
   if (fs::exists(o.out) && !o.force)
     throw InputError(o.out, "--out", "bed file '" + o.out + "' exists; pass --force to overwrite it");
+  {
+    // the folder must be there before the (possibly long) deposition starts
+    std::error_code ec;
+    const fs::path dir = fs::path(o.out).has_parent_path() ? fs::path(o.out).parent_path() : fs::path(".");
+    if (fs::is_directory(o.out, ec))
+      throw InputError(o.out, "--out", "'" + o.out + "' is a folder; give the bed file's name, e.g. " + o.out + "/bed.txt");
+    if (!fs::is_directory(dir, ec))
+      throw InputError(o.out, "--out", "cannot write the bed file: '" + dir.string() + "' is not an existing folder");
+  }
   dem::BedSpec b;
   b.width = spec.lx;
   b.height = g.bed_height;
