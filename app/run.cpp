@@ -490,15 +490,15 @@ int run_main(const RunOptions& o) {
       if (!fluid.empty()) diagnosis = fluid + " [reported first as a symptom by the grains: " + diagnosis + "]";
     }
     failed_part = diagnosis.find("LBM:") != std::string::npos ? "fluid" : "grains";
-    if (failed_part == "grains" && spec.has(scene::Effect::Coupling) && spec.grains.density < spec.fluid.density) {
+    if (spec.has(scene::Effect::Coupling) && spec.grains.density < spec.fluid.density) {
       // A body lighter than the fluid it displaces, coupled explicitly (the fluid force of one
       // step moves the grain in the next), is the added-mass instability of Ladd & Verberg (2001,
       // J. Stat. Phys. 104): the lattice speed is not the cause, and raising it does not cure it.
-      char b[320];
+      char b[400];
       std::snprintf(b, sizeof b,
-                    " [This scene: grains.density = %.4g kg/m^3 is below fluid.density = %.4g kg/m^3. A grain lighter "
-                    "than the fluid is unstable with this explicit coupling whatever the lattice speed; use "
-                    "grains.density >= fluid.density.]",
+                    " [Likely cause in this scene: grains.density = %.4g kg/m^3 is below fluid.density = %.4g kg/m^3. "
+                    "A grain lighter than the fluid can make this explicit coupling unstable (it drags the fluid "
+                    "with it); raising lattice_speed is not the cure; use grains.density >= fluid.density.]",
                     spec.grains.density, spec.fluid.density);
       diagnosis += b;
     }

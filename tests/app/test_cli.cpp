@@ -356,3 +356,15 @@ TEST_CASE("check's memory estimate is within 25 % of what a run allocates", "[in
     CHECK(estimate == Approx(actual).epsilon(0.25));
   }
 }
+
+TEST_CASE("a light grain's blow-up is not blamed on the lattice velocity alone", "[integration]") {
+  // issue 12 case 12: erosion_onset with grains.density = 100 kg/m^3 (fluid 847) goes unstable
+  // within a few steps; the diagnosis names the density ratio, and check warns up front
+  std::string err;
+  CHECK(run("check " + kScenes + "erosion_onset.toml --set grains.density=100", &err) == 0);
+  CHECK(err.find("lighter than the fluid") != std::string::npos);
+  CHECK(run("run " + kScenes + "erosion_onset.toml --out " + tmpdir("light") +
+                " --quiet --set grains.density=100 --set scene.duration=0.003",
+            &err) == 3);
+  CHECK(err.find("Likely cause in this scene: grains.density = 100 kg/m^3 is below fluid.density") != std::string::npos);
+}
