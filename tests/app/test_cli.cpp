@@ -368,3 +368,14 @@ TEST_CASE("a light grain's blow-up is not blamed on the lattice velocity alone",
             &err) == 3);
   CHECK(err.find("Likely cause in this scene: grains.density = 100 kg/m^3 is below fluid.density") != std::string::npos);
 }
+
+TEST_CASE("a jet accepted just under the Mach limit runs to the end without the guard stopping it", "[integration]") {
+  // issue 12 case 3: Ma 0.29 was accepted and stopped by the guard at local Ma 0.302. Now
+  // preflight accepts up to 0.25 and the guard stops at 0.35: Ma 0.2498 (c = 4.16 m/s) runs.
+  std::string err;
+  CHECK(run("run " + kScenes + "free_jet_ci.toml --out " + tmpdir("mach_edge") +
+                " --quiet --set fluid.lattice_speed=4.16 --set 'output.frames=[]'",
+            &err) == 0);
+  CHECK(run("check " + kScenes + "free_jet_ci.toml --set fluid.lattice_speed=3.58353", &err) == 2);
+  CHECK(err.find("above the limit 0.25") != std::string::npos);
+}
