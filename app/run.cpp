@@ -337,8 +337,8 @@ void print_breakdown(const sim::Simulation& sim, double frames_s, double wall) {
 
 void print_input_error(const std::exception& e) {
   if (auto* ie = dynamic_cast<const InputError*>(&e))
-    std::fprintf(stderr, "error: %s: %s%s%s\n", ie->where.c_str(), ie->key.empty() ? "" : ie->key.c_str(),
-                 ie->key.empty() ? "" : ": ", ie->what());
+    std::fprintf(stderr, "error: %s%s%s%s%s\n", ie->where.c_str(), ie->where.empty() ? "" : ": ",
+                 ie->key.empty() ? "" : ie->key.c_str(), ie->key.empty() ? "" : ": ", ie->what());
   else
     std::fprintf(stderr, "error: %s\n", e.what());
 }
@@ -413,7 +413,8 @@ int run_main(const RunOptions& o) {
     }
     prepare_out(out, o.force, o.scene);
   } catch (const InputError& e) {
-    print_input_error(e);
+    // a check below the scene parser (dem/, coupling/) knows the key but not the file: name it
+    print_input_error(e.where.empty() ? InputError(o.scene, e.key, e.what()) : e);
     return kBadInput;
   }
 

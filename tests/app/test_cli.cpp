@@ -359,12 +359,14 @@ TEST_CASE("check's memory estimate is within 25 % of what a run allocates", "[in
 
 TEST_CASE("a light grain's blow-up is not blamed on the lattice velocity alone", "[integration]") {
   // issue 12 case 12: erosion_onset with grains.density = 100 kg/m^3 (fluid 847) goes unstable
-  // within a few steps; the diagnosis names the density ratio, and check warns up front
+  // within a few ms; the diagnosis names the density ratio, and check warns up front
   std::string err;
   CHECK(run("check " + kScenes + "erosion_onset.toml --set grains.density=100", &err) == 0);
   CHECK(err.find("lighter than the fluid") != std::string::npos);
+  // a 3 x 3 cm version of the scene (a second of wall time): unstable within 0.004 s
   CHECK(run("run " + kScenes + "erosion_onset.toml --out " + tmpdir("light") +
-                " --quiet --set grains.density=100 --set scene.duration=0.003",
+                " --quiet --set grains.density=100 --set scene.duration=0.02 --set 'domain.size=[0.03,0.03]' "
+                "--set grains.bed_height=0.008 --set inlet.center=0.015 --set analysis.jet_height=0.02",
             &err) == 3);
   CHECK(err.find("Likely cause in this scene: grains.density = 100 kg/m^3 is below fluid.density") != std::string::npos);
 }
