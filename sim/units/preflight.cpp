@@ -181,7 +181,7 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
       double c_max = 3 * fl.viscosity / (0.01 * s.dx);  // tau = 0.51
       throw InputError(f, "fluid.lattice_speed",
                        "tau = " + fmt(p.tau, 6) + " <= 0.5: the lattice viscosity is not positive. Lower "
-                       "fluid.lattice_speed to at most " + fmt(c_max, 3) + " m/s (tau = 0.51) or raise fluid.viscosity");
+                       "fluid.lattice_speed to at most " + fmt_down(c_max) + " m/s (tau = 0.51) or raise fluid.viscosity");
     }
     if (p.mach > kMaxMach) {
       double c_min = p.u_max * std::sqrt(3.0) / 0.1;
@@ -202,7 +202,7 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
       throw InputError(f, "domain.dx",
                        "grid Reynolds number u dx / nu = " + fmt(p.re_grid, 3) + " (tau = " + fmt(p.tau, 5) +
                            ") exceeds the stability limit " + fmt(re_lim, 3) + " of " +
-                           scene::name_of(fl.collision) + ": refine domain.dx to at most " + fmt(dx_max, 3) + " m" + alt);
+                           scene::name_of(fl.collision) + ": refine domain.dx to at most " + fmt_down(dx_max) + " m" + alt);
     }
     if (p.mach > 0.1)
       p.warnings.push_back("Mach " + fmt(p.mach, 3) + " of " + p.u_max_source + " > 0.1: compressibility error ~Ma^2 = " +
