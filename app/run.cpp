@@ -354,8 +354,14 @@ int run_main(const RunOptions& o) {
     auto spec = scene::load_scene(o.scene, o.overrides);
     if (spec.output.frames.size() && !spec.has(scene::Effect::Fluid))
       throw InputError(o.scene, "output.frames", "frames need effect \"fluid\"");
-    // preflight from the scene alone (no bed built, nothing allocated), memory included
-    auto pre = units::preflight(spec);
+    // preflight from the scene alone (no bed built, nothing allocated), memory included; its
+    // refusals name the line of the key they are about
+    units::Preflight pre;
+    try {
+      pre = units::preflight(spec);
+    } catch (const InputError& e) {
+      throw scene::located(spec, e);
+    }
     const double avail = available_memory_bytes();
     if (o.check_only) {
       // validate and print; build nothing (no bed is generated, no lattice allocated)
@@ -364,17 +370,27 @@ int run_main(const RunOptions& o) {
                    units::format_bytes(pre.memory.total()).c_str(), units::format_bytes(pre.memory.lattice).c_str(),
                    units::format_bytes(pre.memory.fields).c_str(), units::format_bytes(pre.memory.coupling).c_str(),
                    units::format_bytes(pre.memory.dem).c_str(), avail > 0 ? units::format_bytes(avail).c_str() : "unknown");
-      units::check_memory(spec, pre, avail);
+      try {
+        units::check_memory(spec, pre, avail);
+      } catch (const InputError& e) {
+        throw scene::located(spec, e);
+      }
       std::fprintf(stderr, "step plan (effects: %s)\n", spec.effects.joined().c_str());
       for (auto& n : sim::planned_stages(spec)) std::fprintf(stderr, "  %s\n", n.c_str());
       std::fprintf(stderr, "check: scene is valid; nothing was run or written\n");
       return kOk;
     }
-    units::check_memory(spec, pre, avail);
+    try {
+      units::check_memory(spec, pre, avail);
+    } catch (const InputError& e) {
+      throw scene::located(spec, e);
+    }
     out = o.out.empty() ? "out/" + spec.name : o.out;
     validate_out(out, o.force);
     try {
       sim = std::make_unique<sim::Simulation>(spec);
+    } catch (const InputError& e) {
+      throw scene::located(spec, e);  // preflight again with the bed's radii, bed files
     } catch (const InstabilityError& e) {
       // a failure while the scene is built (bed deposition, settling): a normal diagnosis with
       // a run folder and summary.json that names the phase
@@ -471,7 +487,7 @@ int run_main(const RunOptions& o) {
         output();
         next_out += every;
         if (spec.has(scene::Effect::Fluid) && sim->time() - last_good_time > 0.1 * spec.duration) {
-          sim->check_health();
+          // output() has just passed the guard: this state is good
           io::write_snapshot(out + "/snapshots/last_good.jesnap", sim->view());
           have_last_good = true;
           last_good_time = sim->time();
@@ -494,7 +510,7 @@ int run_main(const RunOptions& o) {
     if (spec.has(scene::Effect::Coupling) && spec.grains.density < spec.fluid.density) {
       // A body lighter than the fluid it displaces, coupled explicitly (the fluid force of one
       // step moves the grain in the next), is the added-mass instability of Ladd & Verberg (2001,
-      // J. Stat. Phys. 104): the lattice speed is not the cause, and raising it does not cure it.
+      // J. Stat. Phys. 104); raising the lattice speed does not cure it.
       char b[400];
       std::snprintf(b, sizeof b,
                     " [Likely cause in this scene: grains.density = %.4g kg/m^3 is below fluid.density = %.4g kg/m^3. "

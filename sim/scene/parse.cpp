@@ -43,6 +43,7 @@ namespace {
 struct Ctx {
   std::string file;
   std::map<const toml::node*, std::string> origin;  // nodes that came from --set
+  mutable std::map<std::string, std::string> located;  // dotted key -> where (SceneSpec::locations)
   std::string where(const toml::node* n) const {
     if (n) {
       auto it = origin.find(n);
@@ -60,12 +61,18 @@ struct Ctx {
 class Section {
  public:
   Section(const Ctx& c, const toml::table* t, std::string path, const toml::node* self)
-      : c_(c), t_(t), path_(std::move(path)), self_(self) {}
+      : c_(c), t_(t), path_(std::move(path)), self_(self) {
+    if (self_) c_.located[path_] = c_.where(self_);
+  }
 
   bool present() const { return t_ != nullptr; }
   const std::string& path() const { return path_; }
   std::string key(const std::string& k) const { return path_.empty() ? k : path_ + "." + k; }
-  const toml::node* node(const std::string& k) const { return t_ ? t_->get(k) : nullptr; }
+  const toml::node* node(const std::string& k) const {
+    const toml::node* n = t_ ? t_->get(k) : nullptr;
+    if (n) c_.located[key(k)] = c_.where(n);
+    return n;
+  }
   bool has(const std::string& k) const { return node(k) != nullptr; }
   const toml::node* self() const { return self_; }
 
@@ -694,7 +701,28 @@ SceneSpec parse_scene_text(const std::string& text, const std::string& name,
   for (auto& ov : overrides) apply_override(root, ctx, ov);
   SceneSpec s = build_spec(root, ctx);
   s.overrides = overrides;
+  s.locations = std::move(ctx.located);
   return s;
+}
+
+std::string locate(const SceneSpec& s, const std::string& key) {
+  auto find = [&](const std::string& k) -> const std::string* {
+    auto it = s.locations.find(k);
+    return it == s.locations.end() ? nullptr : &it->second;
+  };
+  if (auto* w = find(key)) return *w;
+  const auto dot = key.find('.');
+  const std::string sec = key.substr(0, dot);
+  if (dot != std::string::npos)
+    if (auto* w = find(sec + "[0]" + key.substr(dot))) return *w;
+  if (auto* w = find(sec)) return *w;
+  if (auto* w = find(sec + "[0]")) return *w;
+  return s.file;
+}
+
+InputError located(const SceneSpec& s, const InputError& e) {
+  if (!e.where.empty() && e.where != s.file) return e;
+  return InputError(locate(s, e.key), e.key, e.what());
 }
 
 SceneSpec load_scene(const std::string& path, const std::vector<std::string>& overrides) {

@@ -17,6 +17,13 @@ SceneSpec load_scene(const std::string& path, const std::vector<std::string>& ov
 SceneSpec parse_scene_text(const std::string& text, const std::string& name,
                            const std::vector<std::string>& overrides = {});
 
+// "file:line" (or "--set ...") of a dotted key of `s`: the value itself, else for an array
+// section the first entry's ("inlet.width" -> "inlet[0].width"), else its section, else the file.
+std::string locate(const SceneSpec& s, const std::string& key);
+
+// The same InputError with `where` narrowed to the key's line when it only named the scene file.
+InputError located(const SceneSpec& s, const InputError& e);
+
 // Levenshtein nearest of `key` in `candidates` ("" if none is close).
 std::string nearest_key(const std::string& key, const std::vector<std::string>& candidates);
 

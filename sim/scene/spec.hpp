@@ -3,6 +3,7 @@
 // The key names are the public scene-file contract documented in README.md "Scene format".
 #include <array>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -140,6 +141,10 @@ struct SceneSpec {
   OnsetSpec onset;
   AnalysisSpec analysis;
   std::vector<std::string> overrides;  // "--set" echo
+  // Where each value read came from: dotted key ("fluid.viscosity", "inlet[0].width", and each
+  // section, "fluid", "inlet[0]") -> "file:line" or "--set key=value". Checks made after parsing
+  // (preflight) name the line with it (scene::locate).
+  std::map<std::string, std::string> locations;
 
   bool has(Effect e) const { return effects.has(e); }
 };

@@ -228,3 +228,15 @@ TEST_CASE("output.track entries must be grain ids", "[unit]") {
   e = fail_with(std::string(kGrains) + "[output]\ntrack = [-1]\n");
   CHECK(e.key == "output.track");
 }
+
+TEST_CASE("a key's line is kept for checks made after parsing (preflight)", "[unit]") {
+  auto s = parse_scene_text(kBase, "s.toml", {"fluid.viscosity=2e-6"});
+  CHECK(locate(s, "fluid.lattice_speed") == "s.toml:12");
+  CHECK(locate(s, "fluid.viscosity") == "--set fluid.viscosity=2e-6");
+  CHECK(locate(s, "inlet.width") == "s.toml:19");       // the first [[inlet]]'s width
+  CHECK(locate(s, "fluid.trt_magic") == "s.toml:9");    // a default: its section
+  CHECK(locate(s, "grains.kn") == "s.toml");            // no such section: the file
+  auto e = located(s, InputError("s.toml", "domain.dx", "refine"));
+  CHECK(e.where == "s.toml:8");
+  CHECK(std::string(e.what()) == "refine");
+}
