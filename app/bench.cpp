@@ -8,6 +8,7 @@
 #include <string>
 
 #include "app/commands.hpp"
+#include "app/cost_model.hpp"
 #include "app/run.hpp"
 #include "sim/dem/benchmark.hpp"
 #include "sim/io/files.hpp"
@@ -172,6 +173,8 @@ int bench_main(const BenchOptions& o) {
     }
     j["scenes"] = rows;
   }
+  // cost model (app/cost_model.hpp): per-stage coefficients for `check` / `run` predictions
+  if (all || o.only == "cost") calibrate_cost_model(o.quick);
   std::string js = j.dump();
   if (!o.json.empty()) io::write_file_atomic(o.json, js);
   return kOk;

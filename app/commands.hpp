@@ -30,9 +30,16 @@ struct RenderOptions {
 int render_main(const RenderOptions& o);
 int movie_main(const std::string& rundir, const std::string& field);
 
+// `jeterosion tradeoff [SCENE]` (app/tradeoff.cpp; bookkeeping in app/tradeoff_ladder.hpp).
 struct TradeoffOptions {
-  std::string json, out;
-  bool quick = false;
+  std::string scene;                   // empty: assets/scenes/cylinder_benchmark.toml
+  std::vector<std::string> vary;       // KEY=V1,V2,... (repeatable)
+  std::vector<std::string> overrides;  // --set for every variant
+  std::vector<double> cells;           // --cells-per-d: resolution levels (cells per reference length)
+  int levels = 0;                      // --levels (default 4, --quick 3)
+  int jobs = 1, threads = 0;           // cases at a time; threads per case (default cores / jobs)
+  std::string json, out, exe;          // exe: binary running the cases (default this one)
+  bool quick = false, force = false;
 };
 int tradeoff_main(const TradeoffOptions& o);
 

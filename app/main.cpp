@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   b->add_option("--seconds", bench.seconds, "seconds per measurement (default 1.5)");
   b->add_option("--json", bench.json, "also write the results as JSON to this file");
   b->add_flag("--quick", bench.quick, "small sizes, short runs (smoke test)");
-  b->add_option("--only", bench.only, "lbm | dem | coupled | all (default all)");
+  b->add_option("--only", bench.only, "lbm | dem | coupled | cost | all (default all; cost: calibrate the cost model)");
 
   je::app::BedOptions bed;
   auto* bd = app.add_subcommand("bed", "Build a random polydisperse bed by deposition and write a bed file");
@@ -74,11 +74,22 @@ int main(int argc, char** argv) {
   s->add_flag("--force", sw.force, "start the study afresh (default: resume)");
 
   je::app::TradeoffOptions tr;
-  auto* t = app.add_subcommand("tradeoff", "Accuracy versus time: error and cost of resolution, collision model, wall "
-                                           "scheme, precision and sub-cycling on benchmark flows");
-  t->add_option("--json", tr.json, "also write JSON");
-  t->add_option("--out", tr.out, "folder for the table and plot (default out/tradeoff)");
-  t->add_flag("--quick", tr.quick, "fewer, smaller cases");
+  auto* t = app.add_subcommand("tradeoff", "Accuracy versus time on a scene: a resolution ladder (cells per grain or "
+                                           "obstacle diameter, or per nozzle width) plus --vary knobs; errors against "
+                                           "the finest level and Richardson, Pareto plot, recommendation. Without "
+                                           "SCENE: the cylinder benchmark (assets/scenes/cylinder_benchmark.toml)");
+  t->add_option("scene", tr.scene, "scene file (default: the Schaefer-Turek cylinder benchmark)");
+  t->add_option("--vary", tr.vary, "another knob: KEY=V1,V2,... run at the coarsest level (repeatable)");
+  t->add_option("--set", tr.overrides, "override a scene key for every variant (repeatable)");
+  t->add_option("--levels", tr.levels, "resolution levels, refined by sqrt(2) from the scene's dx (default 4)");
+  t->add_option("--cells-per-d", tr.cells, "resolution levels as cells per reference length (overrides --levels)")
+      ->delimiter(',');
+  t->add_option("--jobs", tr.jobs, "cases run at once (default 1; more distorts the wall times)");
+  t->add_option("--threads", tr.threads, "OpenMP threads per case (default cores / jobs)");
+  t->add_option("--json", tr.json, "also write the summary JSON here");
+  t->add_option("--out", tr.out, "output folder (default out/tradeoff_<scene name>)");
+  t->add_flag("--force", tr.force, "replace an existing output folder");
+  t->add_flag("--quick", tr.quick, "3 levels instead of 4");
 
   try {
     app.parse(argc, argv);

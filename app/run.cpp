@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 
+#include "app/cost_model.hpp"
 #include "app/plots.hpp"
 #include "render/colour_range.hpp"
 #include "render/frame_renderer.hpp"
@@ -274,9 +275,11 @@ int run_main(const RunOptions& o) {
       std::fprintf(stderr, "scene %s (%s)\n%s", spec.name.c_str(), o.scene.c_str(), units::format_table(pre).c_str());
       std::fprintf(stderr, "step plan (effects: %s)\n", spec.effects.joined().c_str());
       for (auto& n : sim::planned_stages(spec)) std::fprintf(stderr, "  %s\n", n.c_str());
+      std::fprintf(stderr, "%s", format_prediction(predict_scene_cost(spec, omp_get_max_threads())).c_str());  // cost_model.hpp
       std::fprintf(stderr, "check: scene is valid; nothing was run or written\n");
       return kOk;
     }
+    if (!o.quiet) std::fprintf(stderr, "%s", format_prediction(predict_scene_cost(spec, omp_get_max_threads())).c_str());
     sim = std::make_unique<sim::Simulation>(spec);
     out = o.out.empty() ? "out/" + spec.name : o.out;
     if (!o.quiet || o.check_only) {

@@ -579,13 +579,18 @@ SceneSpec build_spec(const toml::table& root, const Ctx& c) {
 
   // [analysis]
   auto an = section(c, root, "analysis");
-  an.allow({"kind", "jet_height", "prominence", "profile_heights", "fit_from", "fit_to"});
+  an.allow({"kind", "jet_height", "prominence", "profile_heights", "fit_from", "fit_to", "steady_tolerance",
+            "steady_window"});
   s.analysis.kind = an.choice("kind", "", {"", "free_jet", "impinging_jet"});
   s.analysis.jet_height = an.number("jet_height", 0.0, 0.0, HUGE_VAL, "m");
   s.analysis.prominence = an.number("prominence", 0.25, 0.0, 10.0, "of D_mean");
   s.analysis.profile_heights = an.numbers("profile_heights");
   s.analysis.fit_from = an.number("fit_from", 0.0, 0.0, HUGE_VAL, "m");
   s.analysis.fit_to = an.number("fit_to", 0.0, 0.0, HUGE_VAL, "m");
+  s.analysis.steady_tolerance = an.number("steady_tolerance", 0.0, 0.0, 1.0, "relative");
+  s.analysis.steady_window = an.number("steady_window", 0.0, 0.0, HUGE_VAL, "s");
+  if (s.analysis.steady_tolerance > 0 && s.analysis.steady_window <= 0)
+    an.fail("steady_window", "analysis.steady_tolerance needs analysis.steady_window > 0 (s)");
   if (!s.analysis.kind.empty() && (!fluid || s.inlets.empty()))
     an.fail("kind", "jet analysis needs effect \"fluid\" and an [[inlet]]");
   return s;

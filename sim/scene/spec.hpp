@@ -119,6 +119,11 @@ struct AnalysisSpec {
   double prominence = 0.25;         // fraction of D_mean above the local mean surface
   std::vector<double> profile_heights;  // m below the nozzle for jet profiles
   double fit_from = 0, fit_to = 0;  // m: self-similar range for fits (0 = automatic)
+  // Steady-state stop (sim/probe/steady.hpp): the run ends once the monitored quantity (drag on
+  // the obstacles, or the jet centreline speed) changes by less than steady_tolerance (relative)
+  // over the last steady_window seconds. 0 = off: the run lasts scene.duration.
+  double steady_tolerance = 0;
+  double steady_window = 0;         // s
 };
 
 struct SceneSpec {

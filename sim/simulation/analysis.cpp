@@ -120,7 +120,32 @@ bool Analysis::update_onset(double t, const double* x, const double* y, double i
     cy_[k] = y[cand_[k]];
   }
   onset_->update(t, cx_.data(), cy_.data(), inlet_velocity);
-  return before == 0 && !onset_->movers().empty();
+  const bool first = before == 0 && !onset_->movers().empty();
+  if (first) record_leading_candidates(t);
+  return first;
+}
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] Onset margin: which grain moves first can be a near-tie between neighbouring
+// prominent grains (the answer then flips with the resolution). At the check that records the
+// first mover, every candidate's progress towards the threshold, displacement / (threshold D),
+// is taken; the leading ones are kept. A runner-up at 0.9 means a near-tie, at 0.1 a clear
+// first mover. Cost: O(candidates) once per run.
+// ---------------------------------------------------------------------------------------
+void Analysis::record_leading_candidates(double t) {
+  leading_.clear();
+  leading_time_ = t;
+  std::vector<std::pair<double, std::size_t>> p;
+  for (std::size_t k = 0; k < cand_.size(); ++k) {
+    const std::size_t i = cand_[k];
+    const double d = std::hypot(cx_[k] - sx_[i], cy_[k] - sy_[i]);
+    p.emplace_back(d / (s_.onset.threshold * 2 * sr_[i]), k);
+  }
+  const std::size_t keep = std::min<std::size_t>(kLeadingCandidates, p.size());
+  std::partial_sort(p.begin(), p.begin() + keep, p.end(), [](auto& a, auto& b) {
+    return a.first != b.first ? a.first > b.first : a.second < b.second;
+  });
+  for (std::size_t r = 0; r < keep; ++r) leading_.push_back(p[r]);
 }
 
 std::vector<std::size_t> Analysis::mover_ids() const {
@@ -226,6 +251,7 @@ void Analysis::free_jet(const FluidFields& f, io::Json& out) {
   out["collapse_rms"] = a.collapse_rms;
   scalars_.push_back({"free_jet.exponent", a.exponent});
   scalars_.push_back({"free_jet.lambda_m", a.lambda});
+  scalars_.push_back({"free_jet.lambda_over_b", a.lambda / in.width});
   scalars_.push_back({"free_jet.collapse_rms", a.collapse_rms});
   io::CsvTable c({"h_m", "u_m_m_per_s", "u_eq2_m_per_s", "u_eq3_m_per_s", "u_eq4_m_per_s", "u_bickley_m_per_s",
                   "half_width_m", "half_width_eq5_m"});
@@ -334,6 +360,65 @@ void Analysis::impinging(const FluidFields& f, const std::vector<double>* ffx, c
   out["peak_force"]["x_over_H"] = hs.peak_force_x_over_H;
   scalars_.push_back({"bed.corr_shear_force", hs.corr_shear_force});
   scalars_.push_back({"bed.peak_shear_x_over_H", hs.peak_shear_x_over_H});
+  // peaks of the surface profiles and the most loaded surface grains (for `jeterosion tradeoff`)
+  {
+    double smax = 0, sx = 0, pmax = -HUGE_VAL, px = 0;
+    for (std::size_t i = 0; i < sp.x.size(); ++i) {
+      if (std::isfinite(sp.shear[i]) && std::abs(sp.shear[i]) > smax) { smax = std::abs(sp.shear[i]); sx = sp.x_over_H[i]; }
+      if (std::isfinite(sp.pressure[i]) && sp.pressure[i] > pmax) { pmax = sp.pressure[i]; px = sp.x_over_H[i]; }
+    }
+    std::vector<double> fs = hs.force;
+    std::sort(fs.begin(), fs.end(), std::greater<>());
+    double top = 0;
+    const std::size_t n3 = std::min<std::size_t>(3, fs.size());
+    for (std::size_t k = 0; k < n3; ++k) top += fs[k] / double(n3);
+    out["peak_wall_shear_Pa"] = smax;
+    out["peak_wall_shear_x_over_H"] = sx;
+    out["peak_pressure_Pa"] = std::isfinite(pmax) ? pmax : 0.0;
+    out["peak_pressure_x_over_H"] = px;
+    out["top3_grain_force_N_per_m"] = top;
+    scalars_.push_back({"bed.peak_wall_shear_Pa", smax});
+    scalars_.push_back({"bed.peak_wall_shear_x_over_H", sx});
+    scalars_.push_back({"bed.peak_pressure_Pa", std::isfinite(pmax) ? pmax : 0.0});
+    scalars_.push_back({"bed.peak_pressure_x_over_H", px});
+    scalars_.push_back({"bed.top3_grain_force_N_per_m", top});
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] Obstacles ([[obstacle]] disks): drag and lift coefficients per unit depth,
+// c_D = 2 F_drag / (rho U^2 D), c_L = 2 F_lift / (rho U^2 D), with U the mean inlet velocity
+// (2/3 of the peak for a Poiseuille inlet, as Schaefer & Turek 1996 define it for their 2D-1
+// cylinder benchmark) and D the mean obstacle diameter. Drag is along the first inlet's inflow
+// direction, lift 90 degrees counter-clockwise from it. Cost: O(obstacles).
+// ---------------------------------------------------------------------------------------
+void Analysis::obstacle_coefficients(const std::vector<double>& ffx, const std::vector<double>& ffy, double t,
+                                     io::Json& out) {
+  const auto& in = s_.inlets[0];
+  double ex = 0, ey = 0;  // inflow direction
+  switch (in.side) {
+    case scene::Side::Left: ex = 1; break;
+    case scene::Side::Right: ex = -1; break;
+    case scene::Side::Bottom: ey = 1; break;
+    case scene::Side::Top: ey = -1; break;
+  }
+  const double U = (in.profile == scene::Profile::Poiseuille ? 2.0 / 3.0 : 1.0) * in.peak_at(t);
+  double D = 0, fx = 0, fy = 0;
+  for (std::size_t i = 0; i < fr_.size(); ++i) {
+    D += 2 * fr_[i] / double(fr_.size());
+    fx += ffx[i];
+    fy += ffy[i];
+  }
+  const double q = 0.5 * s_.fluid.density * U * U * D;
+  const double drag = fx * ex + fy * ey, lift = -fx * ey + fy * ex;
+  out["reference_velocity_m_per_s"] = U;
+  out["diameter_m"] = D;
+  out["drag_N_per_m"] = drag;
+  out["lift_N_per_m"] = lift;
+  out["drag_coefficient"] = q > 0 ? drag / q : 0.0;
+  out["lift_coefficient"] = q > 0 ? lift / q : 0.0;
+  scalars_.push_back({"obstacles.drag_coefficient", q > 0 ? drag / q : 0.0});
+  scalars_.push_back({"obstacles.lift_coefficient", q > 0 ? lift / q : 0.0});
 }
 
 io::Json Analysis::results(const FluidFields* f, const std::vector<double>* ffx, const std::vector<double>* ffy,
@@ -354,6 +439,7 @@ io::Json Analysis::results(const FluidFields* f, const std::vector<double>* ffx,
       b["total_hydraulic_force_N_per_m"] = std::vector<double>{sx, sy};
     }
   }
+  if (!s_.obstacles.empty() && ffx && !s_.inlets.empty()) obstacle_coefficients(*ffx, *ffy, t, r["obstacles"]);
   if (onset_) {
     io::Json& o = r["onset"];
     o["threshold_fraction_of_diameter"] = s_.onset.threshold;
@@ -378,6 +464,30 @@ io::Json Analysis::results(const FluidFields* f, const std::vector<double>* ffx,
       list.push_back(e);
     }
     o["first_movers"] = list;
+    // the margin among the leading candidates at the first mover's detection (see above)
+    const double H = s_.analysis.jet_height > 0 ? s_.analysis.jet_height : s_.ly;
+    const double axis = s_.inlets.empty() ? s_.lx / 2 : s_.inlets[0].center;
+    io::Json lead = io::Json::array();
+    for (auto& [prog, k] : leading_) {
+      io::Json e = io::Json::object();
+      e["id"] = cand_[k];
+      e["x_over_H"] = (sx_[cand_[k]] - axis) / H;
+      e["progress_to_threshold"] = prog;
+      lead.push_back(e);
+    }
+    o["leading_candidates"] = lead;
+    o["leading_candidates_time_s"] = leading_time_;
+    o["leading_candidates_note"] = "displacement / (threshold x own diameter) of the candidates at the check that "
+                                   "detected the first mover (persistence included); >= 1: over the threshold";
+    if (leading_.size() >= 2) {
+      o["runner_up_progress"] = leading_[1].first;
+      scalars_.push_back({"onset.runner_up_progress", leading_[1].first});
+      scalars_.push_back({"onset.runner_up_id", double(cand_[leading_[1].second])});
+    }
+    if (mv.size() >= 2) {
+      o["time_margin_s"] = mv[1].t - mv[0].t;
+      scalars_.push_back({"onset.time_margin_s", mv[1].t - mv[0].t});
+    }
     if (!mv.empty()) {
       scalars_.push_back({"onset.grain_id", double(cand_[mv[0].id])});
       scalars_.push_back({"onset.time_s", mv[0].t});

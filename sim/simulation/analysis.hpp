@@ -64,10 +64,13 @@ class Analysis {
                    const dem::Disks* disks, double t);
   // flat scalar results (results.tsv), filled by results()
   const std::vector<std::pair<std::string, double>>& scalars() const { return scalars_; }
+  void add_scalar(const std::string& key, double v) { scalars_.push_back({key, v}); }  // after results()
 
  private:
   void free_jet(const FluidFields& f, io::Json& out);
   void impinging(const FluidFields& f, const std::vector<double>* fx, const std::vector<double>* fy, io::Json& out);
+  void record_leading_candidates(double t);
+  void obstacle_coefficients(const std::vector<double>& fx, const std::vector<double>& fy, double t, io::Json& out);
   void surface(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& r,
                std::vector<std::size_t>& prominent, io::Json& out, const char* what);
 
@@ -82,6 +85,9 @@ class Analysis {
   std::vector<double> cx_, cy_;       // their current positions (gathered per check)
   std::vector<double> surface_x_, surface_top_;
   std::unique_ptr<probe::FirstMotionDetector> onset_;
+  static constexpr std::size_t kLeadingCandidates = 5;
+  std::vector<std::pair<double, std::size_t>> leading_;  // (progress to threshold, candidate index)
+  double leading_time_ = -1;
   double onset_check_every_ = 0, last_onset_check_ = -1;
   std::map<std::string, io::CsvTable> series_, tables_;
   std::vector<std::pair<std::string, double>> scalars_;

@@ -18,6 +18,7 @@
 #include "sim/lbm/collision.hpp"
 #include "sim/lbm/fields.hpp"
 #include "sim/lbm/guard.hpp"
+#include "sim/probe/steady.hpp"
 #include "sim/simulation/analysis.hpp"
 
 namespace je::sim {
@@ -243,6 +244,9 @@ struct Simulation::Impl {
   std::uint64_t guard_every = 200;
   double dem_dt = 0;
   bool stopped = false;
+  // steady-state stop (analysis.steady_tolerance / steady_window), see steady_quantity()
+  std::unique_ptr<probe::SteadyDetector> steady;
+  double next_steady_sample = 0;
 };
 
 // ---------------------------------------------------------------------------------------
@@ -387,6 +391,8 @@ Simulation::Simulation(scene::SceneSpec spec) : spec_(std::move(spec)), impl_(st
     if ((steps_ + 1) % ip->guard_every == 0) check_health();
   });
   plan_.set_subcycles(fluid && grains ? std::max(1, pre_.subcycles) : 1);
+  if (fluid && s.analysis.steady_tolerance > 0)
+    I.steady = std::make_unique<probe::SteadyDetector>(s.analysis.steady_tolerance, s.analysis.steady_window);
 }
 
 Simulation::~Simulation() = default;
@@ -426,6 +432,49 @@ void Simulation::step() {
   ++steps_;
   time_ = double(steps_) * dt_;
   impl_->fields_valid = false;
+  auto& I = *impl_;
+  if (I.steady && time_ >= I.next_steady_sample) {
+    I.next_steady_sample = time_ + I.steady->sample_interval();
+    if (I.steady->update(time_, steady_quantity())) I.stopped = true;
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] Steady-state stop: the quantity the scene's steady result is read from.
+// Scenes with fixed obstacles: the hydraulic force on them along the first inlet's direction
+// (the drag; |F| without an inlet). Other fluid scenes (the free jet): the mean speed along the
+// jet axis (column or row through the first inlet's centre; the domain's centre line without
+// one). Cost: a force reduction over the fixed links, or one derived-field pass (about one LBM
+// step), per sample (20 samples per window).
+// ---------------------------------------------------------------------------------------
+double Simulation::steady_quantity() {
+  auto& I = *impl_;
+  const scene::InletSpec* in = spec_.inlets.empty() ? nullptr : &spec_.inlets[0];
+  if (spec_.has(Effect::Obstacles) && I.fixed.size()) {
+    double fx = fixed_force_x(), fy = fixed_force_y();
+    if (!in) return std::hypot(fx, fy);
+    switch (in->side) {
+      case scene::Side::Left: return fx;
+      case scene::Side::Right: return -fx;
+      case scene::Side::Bottom: return fy;
+      case scene::Side::Top: return -fy;
+    }
+  }
+  const auto& f = compute_fields();
+  const bool vertical = !in || in->side == scene::Side::Top || in->side == scene::Side::Bottom;
+  const double c = in ? in->center : (vertical ? spec_.lx : spec_.ly) / 2;
+  double sum = 0;
+  int n = 0;
+  if (vertical) {
+    int i = std::clamp(int(c / f.dx), 0, f.nx - 1);
+    for (int j = 0; j < f.ny; ++j)
+      if (float v = f.speed[std::size_t(j) * f.nx + i]; std::isfinite(v)) { sum += v; ++n; }
+  } else {
+    int j = std::clamp(int(c / f.dx), 0, f.ny - 1);
+    for (int i = 0; i < f.nx; ++i)
+      if (float v = f.speed[std::size_t(j) * f.nx + i]; std::isfinite(v)) { sum += v; ++n; }
+  }
+  return n ? sum / n : 0.0;
 }
 
 bool Simulation::finished() const { return impl_->stopped || time_ >= spec_.duration - 0.5 * dt_; }
@@ -589,8 +638,22 @@ io::Json Simulation::results() {
   auto& I = *impl_;
   const FluidFields* f = I.fluid ? &compute_fields() : nullptr;
   if (I.fluid) I.fluid->update_fixed_forces();
-  return I.analysis->results(f, I.fluid ? &I.fluid->fixed_fx : nullptr, I.fluid ? &I.fluid->fixed_fy : nullptr,
-                             I.disks.get(), time_);
+  io::Json r = I.analysis->results(f, I.fluid ? &I.fluid->fixed_fx : nullptr, I.fluid ? &I.fluid->fixed_fy : nullptr,
+                                   I.disks.get(), time_);
+  if (I.steady) {
+    io::Json& st = r["steady"];
+    st["quantity"] = spec_.has(Effect::Obstacles) && I.fixed.size() ? "hydraulic force on the obstacles along the inflow (N/m)"
+                                                                     : "mean speed along the jet axis (m/s)";
+    st["tolerance"] = spec_.analysis.steady_tolerance;
+    st["window_s"] = spec_.analysis.steady_window;
+    st["reached"] = I.steady->steady();
+    st["time_s"] = I.steady->steady_time();
+    st["relative_change_over_window"] = I.steady->relative_change();
+    st["value"] = I.steady->last_value();
+    I.analysis->add_scalar("steady.reached", I.steady->steady() ? 1.0 : 0.0);
+    I.analysis->add_scalar("steady.value", I.steady->last_value());
+  }
+  return r;
 }
 
 std::map<std::string, io::CsvTable> Simulation::result_tables() { return impl_->analysis->tables(); }

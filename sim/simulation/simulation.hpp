@@ -62,7 +62,8 @@ class Simulation {
   double time() const { return time_; }
   std::uint64_t steps() const { return steps_; }
   double dt() const { return dt_; }
-  bool finished() const;          // duration reached or stopped at onset
+  bool finished() const;          // duration reached, stopped at onset or steady (analysis.steady_*)
+  double steady_quantity();       // the quantity the steady-state stop watches (see simulation.cpp)
   std::uint64_t cells() const;    // fluid lattice cells (0 without fluid)
 
   // Throws InstabilityError with a diagnosis (called by the guard stage and by app at the end).
