@@ -134,19 +134,24 @@ CostPrediction predict(const CostInputs& in, const CostCoefficients& c) {
 }
 
 CostCoefficients default_coefficients(int threads) {
-  // Measured with `jeterosion bench --only cost` (calibrate_cost_model) on the 2-core
-  // development machine, 2026-12-16 (a shared machine: load-disturbed by ~10-30 %).
+  // From `jeterosion bench` on the 2-core development machine, nothing else running
+  // (2026-12-15, 2 threads; README "Benchmarks"): bulk kernel MLUPS on 2000^2 plus the ~5 % of
+  // lbm.boundary and the guard; per link cell from the fixed-bed scene (fixed_links 1.124 ms per
+  // step over 2,494 disks of 32.8 link cells) and the erosion-onset scene (grain_links +
+  // solid_map 0.147 ms per step over 284 grains of 16.2 link cells; DEM 0.043 ms per step over
+  // 2 sub-cycles x 284 grains); frames ~ 30 ms each at 1024 x 768 (render + PNG); the deposition
+  // of a Table-1 bed ~ 76,000 DEM steps of the whole bed (5.8 ms per grain).
   CostCoefficients c;
   c.threads = 2;
-  c.c_cell = {{"bgk/double", 7.3e-9}, {"trt/double", 7.5e-9}, {"mrt/double", 7.8e-9},
-              {"bgk/float", 4.3e-9},  {"trt/float", 4.5e-9},  {"mrt/float", 4.8e-9}};
+  c.c_cell = {{"bgk/double", 5.0e-9}, {"trt/double", 5.2e-9}, {"mrt/double", 5.4e-9},
+              {"bgk/float", 2.5e-9},  {"trt/float", 2.6e-9},  {"mrt/float", 2.7e-9}};
   c.c_fixed = 1.4e-8;
-  c.c_moving = 1.1e-7;
-  c.c_grain = 1.0e-7;
-  c.c_grain_dry = 1.0e-7;
-  c.c_bed_grain = 4.0e-3;
-  c.c_field = 2.0e-8;
-  c.c_pixel = 1.5e-8;
+  c.c_moving = 3.2e-8;
+  c.c_grain = 7.6e-8;
+  c.c_grain_dry = 7.6e-8;
+  c.c_bed_grain = 5.8e-3;
+  c.c_field = 1.0e-8;
+  c.c_pixel = 3.5e-8;
   c.t_setup = 0.05;
   if (threads != 2) {  // nearest measured count scaled by the thread ratio (rough)
     const double f = 2.0 / std::max(1, threads);
@@ -322,15 +327,20 @@ CostCoefficients calibrate_cost_model(bool quick) {
   CostCoefficients c = default_coefficients(2);
   c.threads = threads;
   const double dur = quick ? 0.004 : 0.015;  // 133 or 500 steps at dt = 3e-5 s
+  const int reps = quick ? 1 : 3;
   std::printf("cost model calibration (%d threads; 400 x 200 cells)\n", threads);
   // fluid: c_cell per model and precision (stream_collide + boundary + guard)
   for (int m = 0; m < 3; ++m)
     for (int p = 0; p < 2; ++p) {
       auto spec = scene::parse_scene_text(box_scene(kModels[m], kPrecisions[p], dur, "", "\"fluid\""), "calibration");
-      sim::Simulation s(spec);
-      while (!s.finished()) s.step();
-      const double t = stage_sum(s, {"lbm.stream_collide", "lbm.boundary", "probe.guard"});
-      c.c_cell[cell_key(m, p)] = t / (double(s.steps()) * double(s.cells()));
+      double best = HUGE_VAL;
+      for (int rep = 0; rep < reps; ++rep) {  // best of reps: the least load-disturbed
+        sim::Simulation s(spec);
+        while (!s.finished()) s.step();
+        const double t = stage_sum(s, {"lbm.stream_collide", "lbm.boundary", "probe.guard"});
+        best = std::min(best, t / (double(s.steps()) * double(s.cells())));
+      }
+      c.c_cell[cell_key(m, p)] = best;
       std::printf("  %-12s %.3g s per cell-step (%.1f MLUPS)\n", cell_key(m, p).c_str(), c.c_cell[cell_key(m, p)],
                   1e-6 / c.c_cell[cell_key(m, p)]);
     }
@@ -345,10 +355,13 @@ CostCoefficients calibrate_cost_model(bool quick) {
         ob += e;
       }
     auto spec = scene::parse_scene_text(box_scene("mrt", "double", dur, ob, "\"fluid\", \"obstacles\""), "calibration");
-    sim::Simulation s(spec);
-    while (!s.finished()) s.step();
     const double links = perimeter_cells(sim::load_fixed_disks(spec).rh, spec.dx);
-    c.c_fixed = stage_sum(s, {"coupling.fixed_links"}) / (double(s.steps()) * links);
+    c.c_fixed = HUGE_VAL;
+    for (int rep = 0; rep < reps; ++rep) {
+      sim::Simulation s(spec);
+      while (!s.finished()) s.step();
+      c.c_fixed = std::min(c.c_fixed, stage_sum(s, {"coupling.fixed_links"}) / (double(s.steps()) * links));
+    }
     std::printf("  fixed links  %.3g s per link-cell-step\n", c.c_fixed);
   }
   // coupled grains: 2 rows of 38 grains (D 3 mm) resting on the bottom wall
@@ -364,13 +377,16 @@ CostCoefficients calibrate_cost_model(bool quick) {
       }
     auto spec = scene::parse_scene_text(
         box_scene("mrt", "double", dur, gr, "\"fluid\", \"grains\", \"gravity\", \"coupling\""), "calibration");
-    sim::Simulation s(spec);
-    while (!s.finished()) s.step();
     const double links = perimeter_cells(sim::load_grains(spec).rh, spec.dx);
-    const double n = double(s.grain_count()), steps = double(s.steps()), sub = s.plan().subcycles();
-    c.c_moving = stage_sum(s, {"coupling.grain_links", "coupling.solid_map"}) / (steps * links);
-    c.c_grain = stage_sum(s, {"dem.body_force", "dem.neighbours", "dem.contacts", "dem.integrate", "probe.onset"}) /
-                (steps * sub * n);
+    c.c_moving = c.c_grain = HUGE_VAL;
+    for (int rep = 0; rep < reps; ++rep) {
+      sim::Simulation s(spec);
+      while (!s.finished()) s.step();
+      const double n = double(s.grain_count()), steps = double(s.steps()), sub = s.plan().subcycles();
+      c.c_moving = std::min(c.c_moving, stage_sum(s, {"coupling.grain_links", "coupling.solid_map"}) / (steps * links));
+      c.c_grain = std::min(c.c_grain, stage_sum(s, {"dem.body_force", "dem.neighbours", "dem.contacts",
+                                                    "dem.integrate", "probe.onset"}) / (steps * sub * n));
+    }
     c.c_grain_dry = c.c_grain;  // settling runs the same DEM kernels, one step per grain-step
     std::printf("  moving links %.3g s per link-cell-step; DEM %.3g s per grain-substep\n", c.c_moving, c.c_grain);
   }

@@ -467,7 +467,10 @@ int tradeoff_main(const TradeoffOptions& opt) {
         }
         if (!s.x.empty()) p.series.push_back(s);
       }
-      if (!p.series.empty()) f.panels.push_back(p);
+      bool any = false;  // a metric identical on every variant (a constant inlet) gets no panel
+      for (auto& s : p.series)
+        for (double y : s.y) any = any || y > 1e-4;
+      if (!p.series.empty() && any) f.panels.push_back(p);
       if (f.panels.size() == 4) break;
     }
     if (!f.panels.empty()) {

@@ -69,6 +69,7 @@ const std::vector<MetricDef>& all_metrics() {
        ErrorKind::Relative},
       {"onset.runner_up_id", "onset_runner_up_id", "runner-up candidate (id)", ErrorKind::Info},
       {"onset.runner_up_progress", "onset_runner_up_progress", "runner-up progress to threshold (-)", ErrorKind::Info},
+      {"onset.candidate_count", "onset_candidate_count", "first-motion candidates (surface grains)", ErrorKind::Info},
       {"onset.time_margin_s", "onset_time_margin_s", "second mover's delay (s)", ErrorKind::Info},
       {"bed.peak_wall_shear_Pa", "bed_peak_wall_shear_Pa", "peak wall shear (Pa)", ErrorKind::Relative},
       {"bed.peak_wall_shear_x_over_H", "bed_peak_wall_shear_x_over_H", "peak wall shear at x/H (-)",

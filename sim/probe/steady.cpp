@@ -17,13 +17,16 @@ SteadyDetector::SteadyDetector(double tolerance, double window, std::size_t min_
 bool SteadyDetector::update(double t, double q) {
   last_ = q;
   s_.emplace_back(t, q);
-  // keep one sample at or before t - window so that the window is known to be covered
-  while (s_.size() > 2 && s_[1].first <= t - window_) s_.pop_front();
+  // window start, inclusive: a sample taken exactly one window earlier (up to the rounding of
+  // accumulated times) belongs to it
+  const double t0 = t - window_ * (1 + 1e-9);
+  // keep one sample at or before the window start so that the window is known to be covered
+  while (s_.size() > 2 && s_[1].first <= t0) s_.pop_front();
   if (steady_) return true;
-  if (s_.front().first > t - window_ || s_.size() < min_samples_) return false;
+  if (s_.front().first > t0 || s_.size() < min_samples_) return false;
   double lo = q, hi = q;
   for (auto& [ti, qi] : s_)
-    if (ti >= t - window_) {
+    if (ti >= t0) {
       lo = std::min(lo, qi);
       hi = std::max(hi, qi);
     }

@@ -9,7 +9,7 @@
 // 1e-300 to avoid a zero division). The window must be covered by samples (the first sample
 // at least `window` before the latest), and at least `min_samples` samples lie in it, so a
 // quantity sampled once cannot be declared steady. Decaying transients q(t) = q0 + A e^(-t/T)
-// are declared steady when A e^(-t/T) (1 - e^(-window/T)) < tol |q|: after about
+// are declared steady when A e^(-t/T) (e^(window/T) - 1) < tol |q|: after about
 // T ln(A / (tol q)) for window ~ T. A periodic quantity (vortex shedding) of relative amplitude
 // above the tolerance never becomes steady: the run then lasts its duration.
 // Cost: O(samples in the window) per update (a deque scan); samples are taken at window/20.

@@ -445,6 +445,7 @@ io::Json Analysis::results(const FluidFields* f, const std::vector<double>* ffx,
     o["threshold_fraction_of_diameter"] = s_.onset.threshold;
     o["candidates"] = s_.onset.candidates;
     o["candidate_count"] = cand_.size();
+    scalars_.push_back({"onset.candidate_count", double(cand_.size())});
     o["edge_margin_m"] = edge_margin_;
     o["reference_settled"] = s_.grains.settle_time > 0 ? "positions after grains.settle_time of buoyant settling"
                                                        : "initial positions (settled bed file)";

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <omp.h>
 #include <unistd.h>
 
 #include "app/sweep.hpp"
@@ -81,6 +82,9 @@ TEST_CASE("Tradeoff: Richardson on a real LBM run (BGK Poiseuille, half-way wall
   // Reference: He et al. 1997 (second order at fixed tau). Tolerance on the order: 0.05.
   const int ns[3] = {32, 16, 8};
   double h[3], f[3];
+  // a 32 x 32 lattice: one thread (OpenMP barriers would dominate on a loaded machine)
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
   for (int k = 0; k < 3; ++k) {
     auto spec = je::scene::parse_scene_text(poiseuille(ns[k]), "poiseuille.toml");
     je::sim::Simulation s(spec);
@@ -91,6 +95,7 @@ TEST_CASE("Tradeoff: Richardson on a real LBM run (BGK Poiseuille, half-way wall
     h[k] = 1.0 / ns[k];
     f[k] = s.steady_quantity();
   }
+  omp_set_num_threads(threads);
   auto r = richardson(h, f);
   REQUIRE(r.ok);
   CHECK(r.order == Approx(2.0).margin(0.05));

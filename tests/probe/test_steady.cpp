@@ -9,8 +9,9 @@ using je::probe::SteadyDetector;
 
 TEST_CASE("Steady stop: a decaying transient is steady once its change over the window is below tolerance",
           "[steady]") {
-  // q = 1 + A exp(-t/T): change over the window W at time t is A e^(-t/T) (1 - e^(-W/T)),
-  // so the detector must fire at t* = T ln(A (1 - e^(-W/T)) / tol), within one sample interval.
+  // q = 1 + A exp(-t/T): the spread over the window [t - W, t] is q(t - W) - q(t) =
+  // A e^(-t/T) (e^(W/T) - 1), so the detector must fire at t* = T ln(A (e^(W/T) - 1) / tol)
+  // (q ~ 1 there), within one sample interval.
   const double A = 0.5, T = 2.0, W = 1.0, tol = 1e-4;
   SteadyDetector d(tol, W);
   const double dt = d.sample_interval();
@@ -20,7 +21,7 @@ TEST_CASE("Steady stop: a decaying transient is steady once its change over the 
       fired = t;
       break;
     }
-  const double expect = T * std::log(A * (1 - std::exp(-W / T)) / tol);
+  const double expect = T * std::log(A * (std::exp(W / T) - 1) / tol);
   REQUIRE(fired > 0);
   CHECK(std::abs(fired - expect) <= 1.01 * dt);
   CHECK(d.steady_time() == fired);
