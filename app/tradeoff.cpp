@@ -194,8 +194,13 @@ int tradeoff_main(const TradeoffOptions& opt) {
     Variant x;
     x.dx = snapped_dx(spec.lx, spec.ly, ref.length / cells[k]);
     x.cells_per_length = ref.length / x.dx;
+    if (!v.empty() && std::abs(x.dx - v.back().dx) <= 1e-9 * x.dx) {
+      std::printf("  level %.3g cells per %s gives the same cell size as the previous level: left out\n", cells[k],
+                  ref.what.c_str());
+      continue;
+    }
     x.value = fmt(x.cells_per_length, "%.3g");
-    x.id = sanitise("L" + std::to_string(k) + "_cells" + x.value);
+    x.id = sanitise("L" + std::to_string(v.size()) + "_cells" + x.value);
     x.overrides = common;
     x.overrides.push_back("domain.dx=" + fmt(x.dx, "%.10g"));
     v.push_back(x);

@@ -48,7 +48,9 @@ double snapped_dx(double lx, double ly, double target) {
     if (std::abs(a / b - ratio) <= 1e-9 * ratio) {
       const double unit = lx / a;  // the largest cell that fits both sides a whole number of times
       const double k = std::max(1.0, std::round(unit / target));
-      return unit / k;
+      // exact only where it stays close to the target (with few units per side the whole-cell
+      // sizes are far apart: 2.2 x 0.41 m allows 10, 5, 3.33 mm, not 7.07 mm)
+      return std::abs(unit / k - target) <= 0.02 * target ? unit / k : target;
     }
   }
   return target;

@@ -37,8 +37,9 @@ ReferenceLength reference_length(const scene::SceneSpec& s, const std::vector<do
 
 // Cell size for `cells` cells per reference length, snapped so that the domain is a whole number
 // of cells in both directions when its aspect ratio is a ratio of integers a:b with a, b <= 2000
-// (dx = lx / (a k), the k nearest the target); otherwise the target itself (the run then snaps
-// the domain and warns). The snapped value stays within 1/(2k) of the target.
+// (dx = lx / (a k), the k nearest the target) and that size lies within 2 % of the target;
+// otherwise the target itself (the run then snaps the domain to whole cells, moving its sides by
+// less than dx/2, and warns).
 double snapped_dx(double lx, double ly, double target_dx);
 
 // Default resolution ladder: `levels` levels from the scene's own cells-per-length `base`,

@@ -116,6 +116,8 @@ TEST_CASE("Tradeoff: levels, snapped cell sizes and reference lengths", "[tradeo
   CHECK(snapped_dx(0.1196, 0.0644, 4.6e-4) == Approx(4.6e-4));
   // cylinder channel 2.2 x 0.41: D/10 exactly
   CHECK(snapped_dx(2.2, 0.41, 0.01) == Approx(0.01));
+  CHECK(snapped_dx(2.2, 0.41, 0.005) == Approx(0.005));
+  CHECK(snapped_dx(2.2, 0.41, 0.1 / 14.14) == Approx(0.1 / 14.14));  // 10 or 5 mm are too far: kept
   // an irrational aspect ratio keeps the target
   CHECK(snapped_dx(1.0, std::sqrt(2.0), 0.013) == Approx(0.013));
 
