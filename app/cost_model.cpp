@@ -54,6 +54,7 @@ CostInputs cost_inputs(const scene::SceneSpec& s) {
   if (in.fluid) {
     in.cells = std::round(s.lx / s.dx) * std::round(s.ly / s.dx);
     in.steps = std::ceil(s.duration / pre.scale.dt - 0.5);
+    in.lattice_bytes = in.cells * 2 * 9 * (s.fluid.precision == scene::Precision::Float ? 4 : 8);
   } else {
     in.steps = pre.dem_dt > 0 ? std::ceil(s.duration / pre.dem_dt) : 0;
   }
@@ -120,8 +121,9 @@ CostPrediction predict(const CostInputs& in, const CostCoefficients& c) {
   p.stage_s["settle"] = in.settle_steps * in.grains * c.c_grain_dry;
   if (in.fluid) {
     p.stage_s["lbm"] = in.steps * in.cells * cc;
-    p.stage_s["fixed_links"] = in.steps * in.fixed_link_cells * c.c_fixed;
-    p.stage_s["moving_links"] = in.steps * in.moving_link_cells * c.c_moving;
+    const double m = link_memory_factor(in.lattice_bytes);
+    p.stage_s["fixed_links"] = in.steps * in.fixed_link_cells * c.c_fixed * m;
+    p.stage_s["moving_links"] = in.steps * in.moving_link_cells * c.c_moving * m;
     p.stage_s["dem"] = in.steps * in.subcycles * in.grains * c.c_grain;
     p.stage_s["frames"] = in.frames * (in.cells * c.c_field + in.pixels * c.c_pixel);
   } else {
@@ -136,17 +138,20 @@ CostPrediction predict(const CostInputs& in, const CostCoefficients& c) {
 CostCoefficients default_coefficients(int threads) {
   // From `jeterosion bench` on the 2-core development machine, nothing else running
   // (2026-12-15, 2 threads; README "Benchmarks"): bulk kernel MLUPS on 2000^2 plus the ~5 % of
-  // lbm.boundary and the guard; per link cell from the fixed-bed scene (fixed_links 1.124 ms per
-  // step over 2,494 disks of 32.8 link cells) and the erosion-onset scene (grain_links +
-  // solid_map 0.147 ms per step over 284 grains of 16.2 link cells; DEM 0.043 ms per step over
-  // 2 sub-cycles x 284 grains); frames ~ 30 ms each at 1024 x 768 (render + PNG); the deposition
+  // lbm.boundary and the guard; per link cell from the paper's fixed-bed scene (fixed_links
+  // 1.124 ms per step over 2,494 disks of 32.8 link cells, 109 MB lattice: m = 3.18) and the
+  // erosion-onset scene (grain_links + solid_map 0.147 ms per step over 284 grains of 16.2 link
+  // cells, 5.2 MB: m = 1.10; DEM 0.043 ms per step over 2 sub-cycles x 284 grains); frames ~ 30 ms each at 1024 x 768 (render + PNG); the deposition
   // of a Table-1 bed ~ 76,000 DEM steps of the whole bed (5.8 ms per grain).
   CostCoefficients c;
   c.threads = 2;
-  c.c_cell = {{"bgk/double", 5.0e-9}, {"trt/double", 5.2e-9}, {"mrt/double", 5.4e-9},
-              {"bgk/float", 2.5e-9},  {"trt/float", 2.6e-9},  {"mrt/float", 2.7e-9}};
-  c.c_fixed = 1.4e-8;
-  c.c_moving = 3.2e-8;
+  // mrt/double: the mean of the shipped scenes' bulk stages (5.0e-9 s on the erosion-onset
+  // lattice, 5.95e-9 on the paper's onset lattice, 6.7e-9 on the paper's fixed bed, whose kernel
+  // also skips solid cells); the others in the ratios of the 2000^2 bench
+  c.c_cell = {{"bgk/double", 5.6e-9}, {"trt/double", 5.8e-9}, {"mrt/double", 5.9e-9},
+              {"bgk/float", 2.8e-9},  {"trt/float", 2.9e-9},  {"mrt/float", 3.0e-9}};
+  c.c_fixed = 4.3e-9;
+  c.c_moving = 2.9e-8;
   c.c_grain = 7.6e-8;
   c.c_grain_dry = 7.6e-8;
   c.c_bed_grain = 5.8e-3;
@@ -360,7 +365,8 @@ CostCoefficients calibrate_cost_model(bool quick) {
     for (int rep = 0; rep < reps; ++rep) {
       sim::Simulation s(spec);
       while (!s.finished()) s.step();
-      c.c_fixed = std::min(c.c_fixed, stage_sum(s, {"coupling.fixed_links"}) / (double(s.steps()) * links));
+      const double m = link_memory_factor(double(s.cells()) * 2 * 9 * 8);
+      c.c_fixed = std::min(c.c_fixed, stage_sum(s, {"coupling.fixed_links"}) / (double(s.steps()) * links * m));
     }
     std::printf("  fixed links  %.3g s per link-cell-step\n", c.c_fixed);
   }
@@ -383,7 +389,9 @@ CostCoefficients calibrate_cost_model(bool quick) {
       sim::Simulation s(spec);
       while (!s.finished()) s.step();
       const double n = double(s.grain_count()), steps = double(s.steps()), sub = s.plan().subcycles();
-      c.c_moving = std::min(c.c_moving, stage_sum(s, {"coupling.grain_links", "coupling.solid_map"}) / (steps * links));
+      const double m = link_memory_factor(double(s.cells()) * 2 * 9 * 8);
+      c.c_moving =
+          std::min(c.c_moving, stage_sum(s, {"coupling.grain_links", "coupling.solid_map"}) / (steps * links * m));
       c.c_grain = std::min(c.c_grain, stage_sum(s, {"dem.body_force", "dem.neighbours", "dem.contacts",
                                                     "dem.integrate", "probe.onset"}) / (steps * sub * n));
     }

@@ -4,11 +4,17 @@
 // cost per unit of each stage of the step plan:
 //
 //   t = t_setup + t_bed + t_settle + steps * [ cells * c_cell(model, precision)        lbm.stream_collide + boundary
-//                                             + fixed_link_cells * c_fixed            coupling.fixed_links
-//                                             + moving_link_cells * c_moving          grain_links + solid_map
+//                                             + fixed_link_cells * c_fixed * m        coupling.fixed_links
+//                                             + moving_link_cells * c_moving * m      grain_links + solid_map
 //                                             + n_sub * grains * c_grain ]            dem.* (contacts ~ 3 per grain)
 //       + frames * (cells * c_field + pixels * c_pixel)                                output.frames
+//   m = 1 + lattice bytes / 50 MB
 //
+// The bulk kernel streams the lattice (cost per cell flat with its size); the link stages touch
+// it at scattered places around each disk, which costs more once the lattice no longer fits the
+// caches: per link cell, 3.2e-8 s on the 5 MB erosion-onset lattice and 9.2e-8 s on the 109 MB
+// paper lattice (2 threads, README bench); the factor m with 50 MB is the fit through those two
+// points (a hypothesis about the memory hierarchy, not a measurement of it).
 // "link cells" are the disks' perimeters in cells (sum of 2 pi r_h / dx): the Bouzidi links of a
 // disk are proportional to it. t_bed (generated beds): grains * c_bed_grain (the deposition's
 // cost per grain at Table-1 stiffness); t_settle: settle steps * grains * c_grain_dry.
@@ -45,6 +51,7 @@ struct CostInputs {
   double settle_steps = 0;            // DEM steps of grains.settle_time
   double generated_grains = 0;        // grains of a generated bed (built at start)
   double frames = 0, pixels = 0;      // frames written, pixels per frame (all fields)
+  double lattice_bytes = 0;           // the two populations arrays
   bool fluid = false, coupled = false, full_duration_bound = false;
 };
 CostInputs cost_inputs(const scene::SceneSpec& s);
@@ -66,6 +73,8 @@ struct CostPrediction {
   bool upper_bound = false;
 };
 CostPrediction predict(const CostInputs& in, const CostCoefficients& c);
+inline constexpr double kLinkCacheBytes = 50e6;  // m = 1 + lattice bytes / kLinkCacheBytes
+inline double link_memory_factor(double lattice_bytes) { return 1 + lattice_bytes / kLinkCacheBytes; }
 double predict_memory_bytes(const CostInputs& in);
 
 // Built-in coefficients for a thread count (measured on the development machine).
