@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 
+#include "app/cost_model.hpp"
 #include "app/plots.hpp"
 #include "render/colour_range.hpp"
 #include "render/frame_renderer.hpp"
@@ -377,6 +378,7 @@ int run_main(const RunOptions& o) {
       }
       std::fprintf(stderr, "step plan (effects: %s)\n", spec.effects.joined().c_str());
       for (auto& n : sim::planned_stages(spec)) std::fprintf(stderr, "  %s\n", n.c_str());
+      std::fprintf(stderr, "%s", format_prediction(predict_scene_cost(spec, omp_get_max_threads())).c_str());  // cost_model.hpp
       std::fprintf(stderr, "check: scene is valid; nothing was run or written\n");
       return kOk;
     }
@@ -385,6 +387,7 @@ int run_main(const RunOptions& o) {
     } catch (const InputError& e) {
       throw scene::located(spec, e);
     }
+    if (!o.quiet) std::fprintf(stderr, "%s", format_prediction(predict_scene_cost(spec, omp_get_max_threads())).c_str());
     out = o.out.empty() ? "out/" + spec.name : o.out;
     validate_out(out, o.force);
     try {
