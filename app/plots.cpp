@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "render/plot.hpp"
 #include "sim/simulation/simulation.hpp"
@@ -42,12 +43,12 @@ PlotSeries finite(PlotSeries s, bool positive = false) {
 void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_seconds) {
   auto tables = sim.result_tables();
   const auto& spec = sim.spec();
-  // ---- per-stage time breakdown (any run) ----
+  // ---- per-stage time breakdown (any run): horizontal bars, the stage names legible ----
   {
     Plot p;
-    p.title = "Time per stage: " + spec.name;
-    p.xlabel = "stage";
-    p.ylabel = "wall time (s)";
+    p.title = "Wall time per stage: " + spec.name;
+    p.xlabel = "wall time (s)";
+    p.horizontal = true;
     PlotSeries bars;
     bars.style = PlotSeries::Bars;
     bars.rgb = 0x4c72b0;
@@ -64,8 +65,8 @@ void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_
     p.legend = false;
     Figure f;
     f.panels.push_back(p);
-    f.w = 1200;
-    f.h = 600;
+    f.w = 1000;
+    f.h = std::max(300, 110 + 30 * int(p.categories.size()));
     render::save_figure(f, out + "/plots/time_breakdown.png");
   }
   // ---- free jet: Figs. 3, 4, 5 ----
@@ -198,30 +199,28 @@ void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_
     render::save_figure(f, out + "/plots/surface_profiles.png");
   }
   if (tables.count("grain_hot_spots")) {
+    // one quantity per panel (three units): pressure gradient, shear stress, hydraulic force
     auto& g = tables.at("grain_hot_spots");
-    Plot top;
-    top.title = "Per surface grain: largest pressure gradient and shear stress around it (paper Fig. 9)";
-    top.xlabel = "x / H (-)";
-    top.ylabel = "grad p / 1000 (Pa/m), shear (Pa)";
-    auto gp = g.column("max_pressure_gradient_Pa_per_m");
-    for (auto& v : gp) v /= 1000;
-    top.series.push_back(finite(line("max pressure gradient / 1000 (Pa/m)", g.column("x_over_H"), gp, 0xd62728,
-                                     PlotSeries::Markers, PlotSeries::Square)));
-    top.series.push_back(finite(line("max shear stress (Pa)", g.column("x_over_H"), g.column("max_shear_stress_Pa"),
-                                     0x000000, PlotSeries::Markers, PlotSeries::Cross)));
-    top.xmin = -2;
-    top.xmax = 2;
-    Plot bottom;
-    bottom.title = "Integrated hydraulic force on each surface grain (momentum exchange)";
-    bottom.xlabel = "x / H (-)";
-    bottom.ylabel = "|F| (N/m)";
-    bottom.series.push_back(finite(line("hydraulic force (N/m)", g.column("x_over_H"), g.column("hydraulic_force_N_per_m"),
-                                        0x1f77b4, PlotSeries::Markers, PlotSeries::Diamond)));
-    bottom.xmin = -2;
-    bottom.xmax = 2;
+    auto panel = [&](std::string title, std::string ylabel, const char* col, std::uint32_t rgb, PlotSeries::Marker m) {
+      Plot p;
+      p.title = std::move(title);
+      p.xlabel = "x / H (-)";
+      p.ylabel = ylabel;
+      p.series.push_back(finite(line(ylabel, g.column("x_over_H"), g.column(col), rgb, PlotSeries::Markers, m)));
+      p.xmin = -2;
+      p.xmax = 2;
+      p.vlines = {-1, 1};
+      p.legend = false;
+      return p;
+    };
     Figure f;
-    f.panels = {top, bottom};
-    f.h = 900;
+    f.panels = {panel("Largest pressure gradient around each surface grain (paper Fig. 9)", "pressure gradient (Pa/m)",
+                      "max_pressure_gradient_Pa_per_m", 0xd62728, PlotSeries::Square),
+                panel("Largest shear stress around each surface grain", "shear stress (Pa)", "max_shear_stress_Pa",
+                      0x000000, PlotSeries::Cross),
+                panel("Hydraulic force on each surface grain (momentum exchange)", "force (N/m)",
+                      "hydraulic_force_N_per_m", 0x1f77b4, PlotSeries::Diamond)};
+    f.h = 1200;
     render::save_figure(f, out + "/plots/grain_hot_spots.png");
   }
   // ---- grains: energy and overlap ----
@@ -229,10 +228,25 @@ void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_
   if (series.count("energy")) {
     auto& e = series.at("energy");
     Plot p;
-    p.title = "Grain kinetic energy";
-    p.xlabel = "t (s)";
+    p.title = "Kinetic energy of the grains";
+    p.xlabel = "time t (s)";
     p.ylabel = "kinetic energy (J/m)";
-    p.series.push_back(finite(line("kinetic energy", e.column("t_s"), e.column("kinetic_energy_J_per_m"), 0x1f77b4)));
+    // markers: the samples are the output cadence (output.every), the line only joins them
+    p.series.push_back(finite(line("kinetic energy of all grains", e.column("t_s"), e.column("kinetic_energy_J_per_m"),
+                                   0x1f77b4, PlotSeries::LineMarkers, PlotSeries::Circle)));
+    double t_onset = NAN, id = NAN;
+    for (auto& [k, v] : sim.scalars()) {
+      if (k == "onset.time_s") t_onset = v;
+      if (k == "onset.grain_id") id = v;
+    }
+    if (std::isfinite(t_onset) && !p.series[0].y.empty()) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (double y : p.series[0].y) { lo = std::min(lo, y); hi = std::max(hi, y); }
+      char b[128];
+      std::snprintf(b, sizeof b, "onset: grain %.0f moved first, t = %.3f s", id, t_onset);
+      PlotSeries m = line(b, {t_onset, t_onset}, {lo, hi}, 0xd62728, PlotSeries::Dashed);
+      p.series.push_back(m);
+    }
     Figure f;
     f.panels.push_back(p);
     render::save_figure(f, out + "/plots/grain_energy.png");

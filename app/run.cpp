@@ -98,8 +98,11 @@ struct FrameWriter {
       b = in.width;
     }
     if (u <= 0) u = std::max(std::abs(s.fluid.initial_velocity), 1e-3);
-    if (f == "speed") return {0.f, float(1.05 * u)};
+    if (f == "speed" || f == "hot_spots") return {0.f, float(1.05 * u)};
+    if (f == "ux" || f == "uy") return {float(-1.05 * u), float(1.05 * u)};
     if (f == "pressure") return {float(-0.5 * s.fluid.density * u * u), float(0.5 * s.fluid.density * u * u)};
+    // shear stress of that shear layer, rho nu u / (b/2) (the vorticity frames' scale times rho nu)
+    if (f == "shear") return {0.f, float(2 * s.fluid.density * s.fluid.viscosity * u / b)};
     return {float(-2 * u / b), float(2 * u / b)};  // vorticity: shear layer u / (b/2)
   }
 
@@ -142,6 +145,8 @@ struct FrameWriter {
       st.lo = range[f].lo;
       st.hi = range[f].hi;
       st.arrows = s.output.arrows && f == "speed";
+      st.grain_colour = s.output.grain_colour;
+      st.theme = s.output.theme;
       render::Image img = r->render(v, st);
       double tp = now_s();
       render::write_png(frame_path(dir, prefix, f, index), img, 1);
@@ -305,6 +310,7 @@ int run_main(const RunOptions& o) {
   Progress prog;
   prog.quiet = o.quiet;
   FrameWriter frames;
+  std::optional<io::VtkSeries> vtk;
   const auto& spec = sim->spec();
   const double every = spec.output.every > 0 ? spec.output.every : spec.duration;
   double next_out = 0;
@@ -323,11 +329,9 @@ int run_main(const RunOptions& o) {
         std::snprintf(name, sizeof name, "%s/snapshots/snap_%05d.jesnap", out.c_str(), frames.index);
         io::write_snapshot(name, v);
       }
-      if (spec.output.vtk && spec.has(scene::Effect::Fluid)) {
-        std::snprintf(name, sizeof name, "%s/snapshots/fluid_%05d.vti", out.c_str(), frames.index);
-        io::write_vti(name, v);
-        std::snprintf(name, sizeof name, "%s/snapshots/grains_%05d.vtp", out.c_str(), frames.index);
-        io::write_vtp(name, v);
+      if (spec.output.vtk) {  // RUNDIR/vtk/: fluid_*.vti, grains_*.vtp and their .pvd collections
+        if (!vtk) vtk.emplace(out + "/vtk");
+        vtk->write(v, frames.index);
       }
     }
     if (spec.output.frames.empty()) ++frames.index;
@@ -370,6 +374,8 @@ int run_main(const RunOptions& o) {
           st.field = f;
           st.lo = frames.range.count(f) ? frames.range[f].lo : 0;
           st.hi = frames.range.count(f) ? frames.range[f].hi : 0;
+          st.grain_colour = spec.output.grain_colour;
+          st.theme = spec.output.theme;
           render::write_png(out + "/frames/last_good_" + f + ".png", r.render(last_good.view(), st), 1);
         }
       }
@@ -435,7 +441,8 @@ int run_main(const RunOptions& o) {
   if (code != kUnstable) {
     if (!spec.output.frames.empty()) frames.write(*sim, out, "final_");
     if (spec.analysis.kind == "impinging_jet" && spec.has(scene::Effect::Fluid)) {
-      // paper Fig. 6: the velocity field with arrows whose size follows the speed
+      // paper Fig. 6: the velocity field as arrows whose size and colour follow the speed (a
+      // quiver figure on white, not the last colour frame again)
       if (!frames.r) frames.r = std::make_unique<render::FrameRenderer>(spec.output.frame_width, spec.output.frame_height);
       render::FrameStyle st;
       st.field = "speed";
@@ -443,6 +450,9 @@ int run_main(const RunOptions& o) {
       st.lo = rg.lo;
       st.hi = rg.hi;
       st.arrows = true;
+      st.quiver = true;
+      st.theme = "light";
+      st.arrow_spacing_px = 18;
       render::write_png(out + "/plots/velocity_field_arrows.png", frames.r->render(sim->view(), st), 1);
     }
     try {

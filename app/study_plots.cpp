@@ -11,6 +11,7 @@
 #include <map>
 
 #include "render/plot.hpp"
+#include "render/ticks.hpp"
 
 namespace je::app {
 
@@ -35,6 +36,70 @@ std::string fmt(double v) {
 std::string with_unit(const std::string& name, const std::string& key) {
   std::string u = unit_of(key);
   return u.empty() ? name : name + " (" + u + ")";
+}
+
+// Units as a reader writes them: m^2/s -> m²/s (the figures' font has Latin-1: ² ³ ±).
+std::string pretty_unit(std::string u) {
+  for (auto [a, b] : {std::pair<const char*, const char*>{"^2", "\u00b2"}, {"^3", "\u00b3"}})
+    for (auto k = u.find(a); k != std::string::npos; k = u.find(a)) u.replace(k, 2, b);
+  return u;
+}
+
+// A key in words: "onset.inlet_velocity_m_per_s" -> "inlet velocity at onset".
+std::string words_of(const std::string& key) {
+  static const std::map<std::string, std::string> known = {
+      {"onset.inlet_velocity_m_per_s", "inlet velocity at onset"},
+      {"onset.x_over_H", "initial position of the first mover x/H"},
+      {"onset.time_s", "onset time"},
+      {"onset.x_m", "initial position of the first mover x"},
+      {"onset.moved", "a grain moved"},
+      {"onset.grain_id", "id of the first mover"},
+      {"grains.mean_diameter", "mean grain diameter D"},
+      {"grains.bed_height", "bed height"},
+      {"grains.density", "grain density"},
+      {"grains.friction", "friction coefficient"},
+      {"grains.restitution", "restitution coefficient"},
+      {"grains.polydispersity", "polydispersity"},
+      {"grains.rolling_friction", "rolling friction coefficient"},
+      {"grains.kn", "normal stiffness"},
+      {"grains.ks", "tangential stiffness"},
+      {"fluid.viscosity", "kinematic viscosity"},
+      {"fluid.density", "fluid density"},
+      {"fluid.lattice_speed", "lattice speed"},
+      {"domain.dx", "cell size dx"},
+      {"scene.duration", "simulated time"},
+      {"scene.seed", "seed"},
+      {"inlet.velocity", "inlet velocity"},
+      {"inlet.width", "nozzle width"},
+      {"inlet.ramp", "inlet velocity ramp"},
+      {"free_jet.exponent", "centreline decay exponent"},
+      {"wall_time_s", "wall time"},
+      {"simulated_time_s", "simulated time"},
+      {"steps", "steps"}};
+  auto it = known.find(key);
+  if (it != known.end()) return it->second;
+  std::string w = key;
+  for (const char* suf : {"_m_per_s", "_N_per_m", "_Pa", "_s", "_m"}) {
+    const std::string x(suf);
+    if (w.size() > x.size() && w.compare(w.size() - x.size(), x.size(), x) == 0) {
+      w.erase(w.size() - x.size());
+      break;
+    }
+  }
+  for (char& c : w)
+    if (c == '_' || c == '.') c = ' ';
+  return w;
+}
+
+// "inlet velocity at onset (m/s)"; no unit for "-" or unknown
+std::string label_of(const std::string& key) {
+  const std::string u = unit_of(key);
+  return words_of(key) + (u.empty() || u == "-" ? "" : " (" + pretty_unit(u) + ")");
+}
+
+std::string capitalised(std::string s) {
+  if (!s.empty() && s[0] >= 'a' && s[0] <= 'z') s[0] = char(s[0] - 'a' + 'A');
+  return s;
 }
 }  // namespace
 
@@ -164,6 +229,7 @@ struct Axes {
   double scale = 1;           // m -> mm for grain sizes
   std::string label;
   std::vector<std::string> categories;  // non-numeric x values
+  std::string key;            // the group key on x
 };
 
 Axes pick_axes(const Study& s, const std::vector<GroupStats>& groups) {
@@ -182,8 +248,9 @@ Axes pick_axes(const Study& s, const std::vector<GroupStats>& groups) {
     a.scale = 1e3;
     a.label = "mean grain diameter D (mm)";
   } else {
-    a.label = with_unit(key, key);
+    a.label = label_of(key);
   }
+  a.key = key;
   return a;
 }
 
@@ -198,9 +265,10 @@ std::string series_label(const Study& s, const Axes& a, const std::vector<std::s
   for (std::size_t k = 0; k < values.size(); ++k) {
     if (int(k) == a.x) continue;
     const std::string& key = s.group_by[k];
-    std::string name = key == "fluid.viscosity" ? "nu" : key;
-    std::string u = unit_of(key);
-    l += (l.empty() ? "" : ", ") + name + " = " + values[k] + (u.empty() || u == "-" ? "" : " " + u);
+    const std::string u = unit_of(key);
+    const double num = to_number(values[k]);
+    const std::string v = std::isfinite(num) ? render::format_tick(num) : values[k];
+    l += (l.empty() ? "" : ", ") + words_of(key) + " " + v + (u.empty() || u == "-" ? "" : " " + pretty_unit(u));
   }
   return l.empty() ? "all cases" : l;
 }
@@ -214,10 +282,14 @@ std::vector<std::string> other_values(const Axes& a, const std::vector<std::stri
 
 render::Figure critical_velocity_figure(const Study& s, const Axes& a, const std::vector<GroupStats>& groups) {
   render::Plot p;
-  p.title = "Critical jet velocity at erosion onset, mean +- 1 sd over seeds (cf. paper Fig. 11)";
+  // title and labels from the metric's name and unit; the paper's figure named only when it is
+  // the paper's quantity
+  p.title = capitalised(words_of(s.metric)) + " vs " + words_of(a.key) + ": mean \u00b1 1 sd over seeds" +
+            (s.metric == "onset.inlet_velocity_m_per_s" && a.key == "grains.mean_diameter" ? " (cf. paper Fig. 11)" : "");
   p.xlabel = a.label;
-  p.ylabel = with_unit(s.metric, s.metric);
+  p.ylabel = label_of(s.metric);
   p.categories = a.categories;
+  p.dodge_px = 12;  // groups at the same x side by side, not on top of each other
   std::vector<std::vector<std::string>> keys;
   for (auto& g : groups) {
     if (g.metric.n == 0) continue;
@@ -256,8 +328,9 @@ render::Figure critical_velocity_figure(const Study& s, const Axes& a, const std
 
 render::Figure onset_locations_figure(const Study& s, const Axes& a, const CsvTable& t) {
   render::Plot p;
-  p.title = "Initial location of the first displaced grain (cf. paper Fig. 10)";
-  p.xlabel = "x/H of the first mover (-)";
+  p.title = "Initial position of the first displaced grain, each case" +
+            std::string(a.key == "grains.mean_diameter" ? " (cf. paper Fig. 10)" : "");
+  p.xlabel = "initial position of the first mover x/H (-)";
   p.ylabel = a.label;
   const int st = t.column("status"), xc = t.column("onset.x_over_H");
   std::vector<int> gcol;
@@ -299,8 +372,8 @@ render::Figure onset_locations_figure(const Study& s, const Axes& a, const CsvTa
   // (shared/reference/validation.md §5). Drawn: round turbulent jets, r ~ 0.14 H (Beltaos &
   // Rajaratnam 1974), and plane jets, x ~ 0.1-0.2 H (upper end 0.2 H).
   struct Ref { double x; const char* name; std::uint32_t rgb; };
-  const Ref refs[] = {{0.14, "|x|/H = 0.14: tau_max, round jets (Beltaos & Rajaratnam 1974), approx. ref.", 0x555555},
-                      {0.20, "|x|/H = 0.2: tau_max, plane jets (x = 0.1-0.2 H), approx. ref.", 0x999999}};
+  const Ref refs[] = {{0.14, "wall shear peak, round jets: |x|/H = 0.14 (Beltaos & Rajaratnam 1974; approx.)", 0x555555},
+                      {0.20, "wall shear peak, plane jets: |x|/H = 0.1-0.2 (upper end; approx.)", 0x999999}};
   for (auto& ref : refs)
     for (double sign : {+1.0, -1.0}) {
       render::PlotSeries ps;

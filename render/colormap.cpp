@@ -102,7 +102,38 @@ const Colormap& coolwarm() {
   return m;
 }
 
-bool is_diverging(std::string_view field) { return field != "speed"; }
+const Colormap& greys() {
+  static const Colormap m = [] {
+    Colormap g;
+    for (int i = 0; i < 256; ++i) {
+      const auto v = static_cast<std::uint8_t>(std::lround(40 + (230 - 40) * i / 255.0));
+      g.lut[i] = {v, v, v};
+    }
+    return g;
+  }();
+  return m;
+}
+
+const Colormap& grain_map() {
+  // three anchors, linear in sRGB: pale cream (rest) -> orange -> dark red (at the scale's top)
+  static const Colormap m = [] {
+    const Rgb a{240, 232, 210}, b{245, 140, 30}, c{150, 10, 20};
+    Colormap g;
+    for (int i = 0; i < 256; ++i) {
+      const double t = i / 255.0;
+      const Rgb p = t < 0.5 ? a : b, q = t < 0.5 ? b : c;
+      const double u = t < 0.5 ? 2 * t : 2 * t - 1;
+      auto mix = [u](int x, int y) { return static_cast<std::uint8_t>(std::lround(x + (y - x) * u)); };
+      g.lut[i] = {mix(p.r, q.r), mix(p.g, q.g), mix(p.b, q.b)};
+    }
+    return g;
+  }();
+  return m;
+}
+
+bool is_diverging(std::string_view field) {
+  return field == "pressure" || field == "vorticity" || field == "ux" || field == "uy";
+}
 
 const Colormap& colormap_for(std::string_view field) {
   return is_diverging(field) ? coolwarm() : viridis();

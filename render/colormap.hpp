@@ -27,9 +27,15 @@ struct Colormap {
 
 const Colormap& viridis();
 const Colormap& coolwarm();
+// greys: dark (40) to light (230) grey; the muted grain colour in diverging-field frames and
+// the background speed of the hot-spots frame (colour is kept for what the frame is about).
+const Colormap& greys();
+// grain_map: cream -> orange -> dark red; the grain fill (displacement, speed or hydraulic
+// force) on sequential fields, chosen apart from viridis so grain and fluid never share colours.
+const Colormap& grain_map();
 
-// Map for a field name: "speed" -> viridis; signed fields (pressure, vorticity, ux, uy)
-// -> coolwarm, centred on 0 by the range chosen in fix_range.
+// Map for a field name: "speed", "shear" -> viridis; signed fields (pressure, vorticity, ux,
+// uy) -> coolwarm, centred on 0 by the range chosen in fix_range.
 const Colormap& colormap_for(std::string_view field);
 bool is_diverging(std::string_view field);
 

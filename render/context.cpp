@@ -58,6 +58,7 @@ Context::Context() : impl_(std::make_unique<Impl>()) {
     io.Fonts->Clear();
     font_ = title_ = io.Fonts->AddFontDefault();
   }
+  io.Fonts->Build();  // glyph metrics now: layouts measure text before the first frame
   if (!ImGui_ImplOpenGL3_Init("#version 330 core"))
     throw std::runtime_error("render: ImGui OpenGL3 backend failed to initialise");
 }

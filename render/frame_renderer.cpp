@@ -24,12 +24,6 @@ void set4(float* d, Rgb c, float a = 1) {
   d[0] = c.r / 255.0f; d[1] = c.g / 255.0f; d[2] = c.b / 255.0f; d[3] = a;
 }
 
-Rgb lerp(Rgb a, Rgb b, float t) {
-  t = std::clamp(t, 0.0f, 1.0f);
-  auto m = [t](int x, int y) { return static_cast<std::uint8_t>(std::lround(x + (y - x) * t)); };
-  return {m(a.r, b.r), m(a.g, b.g), m(a.b, b.b)};
-}
-
 // Text in a given font at its native size (crisp; no scaling of the atlas).
 void text(ImDrawList* dl, ImFont* f, ImVec2 p, ImU32 c, const char* s) {
   dl->AddText(f, f->FontSize, p, c, s);
@@ -39,16 +33,167 @@ ImVec2 text_size(ImFont* f, const char* s) {
   return f->CalcTextSizeA(f->FontSize, 1e9f, 0.0f, s);
 }
 
+// Vertical text reading bottom to top, centred at c (laid out horizontally where it is surely
+// on screen, then its vertices rotated by -90 degrees).
+void text_vertical(ImDrawList* dl, ImFont* f, ImVec2 c, ImU32 colour, const char* s, float screen_w) {
+  const ImVec2 sz = text_size(f, s);
+  const ImVec2 tmp(screen_w / 2, c.y);
+  const int v0 = dl->VtxBuffer.Size;
+  dl->AddText(f, f->FontSize, ImVec2(tmp.x - sz.x / 2, tmp.y - sz.y / 2), colour, s);
+  for (int i = v0; i < dl->VtxBuffer.Size; ++i) {
+    ImVec2& p = dl->VtxBuffer[i].pos;
+    const float dx = p.x - tmp.x, dy = p.y - tmp.y;
+    p = ImVec2(c.x + dy, c.y - dx);
+  }
+}
+
+bool valid_grain_colour(const std::string& m) {
+  return m == "displacement" || m == "speed" || m == "hydraulic_force" || m == "none";
+}
+
+bool hot_spots(const FrameStyle& s) { return s.field == kHotSpotsFrame; }
+
+// What the grain fill shows in this frame ("none" when nothing).
+std::string grain_mode(const FrameStyle& s) { return hot_spots(s) ? "hydraulic_force" : s.grain_colour; }
+
+struct Marks {
+  bool grains = false, prominent = false, movers = false, nozzles = false, any_surface = false;
+};
+Marks marks_of(const FrameView& v) {
+  Marks m;
+  for (const DiskDraw& d : v.disks) {
+    m.grains |= d.kind == DiskKind::Grain;
+    m.prominent |= d.prominent;
+    m.movers |= d.first_mover && d.kind == DiskKind::Grain;
+    m.any_surface |= d.surface;
+  }
+  m.nozzles = !v.nozzles.empty();
+  return m;
+}
+
+// The first movers in onset order (rank; unknown ranks last, by id).
+std::vector<const DiskDraw*> first_movers(const FrameView& v) {
+  std::vector<const DiskDraw*> out;
+  for (const DiskDraw& d : v.disks)
+    if (d.kind == DiskKind::Grain && d.first_mover) out.push_back(&d);
+  std::stable_sort(out.begin(), out.end(), [](const DiskDraw* a, const DiskDraw* b) {
+    const int ra = a->first_mover_rank > 0 ? a->first_mover_rank : 1 << 30;
+    const int rb = b->first_mover_rank > 0 ? b->first_mover_rank : 1 << 30;
+    return ra != rb ? ra < rb : a->id < b->id;
+  });
+  return out;
+}
+
+std::string mover_label(const DiskDraw& d) {
+  char b[96];
+  if (d.first_mover_rank > 0)
+    std::snprintf(b, sizeof b, "%d: grain %u, t = %.3f s", d.first_mover_rank, d.id, d.first_mover_time);
+  else
+    std::snprintf(b, sizeof b, "grain %u", d.id);
+  return b;
+}
+
+// Finite min and max of a field (for the colour bar's clipping triangles).
+bool field_extent(const FieldView& f, float* lo, float* hi) {
+  const std::size_t n = std::min(f.data.size(), static_cast<std::size_t>(f.nx) * f.ny);
+  float a = INFINITY, b = -INFINITY;
+  for (std::size_t k = 0; k < n; ++k)
+    if (std::isfinite(f.data[k])) { a = std::min(a, f.data[k]); b = std::max(b, f.data[k]); }
+  *lo = a;
+  *hi = b;
+  return a <= b;
+}
+
+// A vertical colour bar with ticks, a two-line title above it and a triangle at each end
+// whose values fall outside [lo, hi] in this frame (the colour of that end: "clipped").
+void colour_bar(ImDrawList* dl, ImFont* font, const PixelRect& b, const Colormap& map, ColourRange r,
+                bool clip_lo, bool clip_hi, const std::string& title1, const std::string& title2, ImU32 ink) {
+  for (int k = 0; k < 256; ++k) {
+    const float ya = b.y + b.h * (255 - k) / 256.0f, yb = b.y + b.h * (256 - k) / 256.0f;
+    dl->AddRectFilled(ImVec2(b.x, ya), ImVec2(b.x + b.w, yb), col(map.lut[k]));
+  }
+  dl->AddRect(ImVec2(b.x - 1, b.y - 1), ImVec2(b.x + b.w + 1, b.y + b.h + 1), ink);
+  const float a = FrameRenderer::kClipArrow;
+  if (clip_hi) {
+    dl->AddTriangleFilled(ImVec2(b.x - 1, b.y - 2), ImVec2(b.x + b.w + 1, b.y - 2), ImVec2(b.x + b.w / 2, b.y - 2 - a),
+                          col(map.lut[255]));
+    dl->AddTriangle(ImVec2(b.x - 1, b.y - 2), ImVec2(b.x + b.w + 1, b.y - 2), ImVec2(b.x + b.w / 2, b.y - 2 - a), ink);
+  }
+  if (clip_lo) {
+    const float y = b.y + b.h + 2;
+    dl->AddTriangleFilled(ImVec2(b.x - 1, y), ImVec2(b.x + b.w + 1, y), ImVec2(b.x + b.w / 2, y + a), col(map.lut[0]));
+    dl->AddTriangle(ImVec2(b.x - 1, y), ImVec2(b.x + b.w + 1, y), ImVec2(b.x + b.w / 2, y + a), ink);
+  }
+  const std::vector<double> ticks = nice_ticks(r.lo, r.hi, std::max(2, static_cast<int>(b.h / 40)));
+  const std::vector<std::string> labels = format_ticks(ticks);
+  for (std::size_t k = 0; k < ticks.size(); ++k) {
+    const double t = ticks[k];
+    const float y = b.y + b.h * static_cast<float>(1.0 - (t - r.lo) / (r.hi - r.lo));
+    dl->AddLine(ImVec2(b.x + b.w, y), ImVec2(b.x + b.w + 4, y), ink, 1.0f);
+    const std::string& lab = labels[k];
+    text(dl, font, ImVec2(b.x + b.w + 6, std::round(y - font->FontSize / 2)), ink, lab.c_str());
+  }
+  const float ty = b.y - a - 4 - 2 * font->FontSize - 2;
+  text(dl, font, ImVec2(b.x - 2, ty), ink, title1.c_str());
+  text(dl, font, ImVec2(b.x - 2, ty + font->FontSize + 1), ink, title2.c_str());
+}
+
+constexpr float kBarColumn = 104;  // width of one colour bar column (bar + tick labels), px
+constexpr float kBarW = 16;
+
 }  // namespace
 
+ColourRange grain_scale(const FrameView& v, const std::string& mode) {
+  double dsum = 0, vmax = 0;
+  int n = 0;
+  for (const DiskDraw& d : v.disks)
+    if (d.kind == DiskKind::Grain || mode == "hydraulic_force") {
+      dsum += 2.0 * d.r;
+      ++n;
+      vmax = std::max<double>(vmax, grain_value(d, mode));
+    }
+  const double D = n ? dsum / n : 0;
+  const double U = v.reference_velocity;
+  double hi = 0;
+  if (mode == "displacement") hi = D;
+  else if (mode == "speed") hi = U > 0 ? 0.1 * U : std::sqrt(9.81 * D);
+  else if (mode == "hydraulic_force") hi = (U > 0 && v.fluid_density > 0) ? 0.5 * v.fluid_density * U * U * D : 0;
+  if (!(hi > 0)) hi = vmax;  // no scale in the view: this frame's largest value
+  if (!(hi > 0)) hi = 1;
+  return {0.0f, static_cast<float>(hi)};
+}
+
+float grain_value(const DiskDraw& d, const std::string& mode) {
+  if (mode == "displacement") return d.displacement;
+  if (mode == "speed") return d.speed;
+  if (mode == "hydraulic_force") return std::hypot(d.hfx, d.hfy);
+  return 0;
+}
+
+std::string grain_unit(const std::string& mode) {
+  if (mode == "displacement") return "m";
+  if (mode == "speed") return "m/s";
+  if (mode == "hydraulic_force") return "N/m";
+  return "";
+}
+
+const Theme& theme_for(const std::string& name) {
+  static const Theme dark{FrameRenderer::kBackground, {235, 235, 235}, {200, 200, 200}, {48, 52, 60}};
+  static const Theme light{FrameRenderer::kPaper, {20, 20, 20}, {60, 60, 60}, {235, 235, 235}};
+  if (name == "dark") return dark;
+  if (name == "light") return light;
+  throw InputError("render", "output.theme", "unknown theme '" + name + "' (expected dark or light)");
+}
+
 const FieldView& select_field(const FrameView& v, const std::string& name) {
-  if (name == "speed") return v.speed;
+  if (name == "speed" || name == kHotSpotsFrame) return v.speed;
   if (name == "pressure") return v.pressure;
   if (name == "vorticity") return v.vorticity;
+  if (name == "shear") return v.shear;
   if (name == "ux") return v.ux;
   if (name == "uy") return v.uy;
-  throw InputError("render", "output.field",
-                   "unknown field '" + name + "' (expected speed, pressure, vorticity, ux or uy)");
+  throw InputError("render", "output.frames",
+                   "unknown field '" + name + "' (expected " + field_names_joined() + ", or hot_spots)");
 }
 
 FrameRenderer::FrameRenderer(int w, int h) : w_(w), h_(h) {
@@ -66,55 +211,148 @@ FrameRenderer::~FrameRenderer() = default;
 FrameLayout FrameRenderer::layout(const FrameView& v, const FrameStyle& s) const {
   if (!(v.lx > 0) || !(v.ly > 0))
     throw InputError("render", "domain", "frame has no domain size (lx, ly must be > 0)");
-  const float title_h = 36, label_h = 28, bar_area = 130;
-  const float left = s.axes ? 64.0f : 10.0f, bottom_axis = s.axes ? 40.0f : 6.0f;
-  const float x0 = left, x1 = static_cast<float>(w_) - bar_area;
-  const float y0 = title_h + 6, y1 = static_cast<float>(h_) - label_h - bottom_axis;
+  if (!valid_grain_colour(s.grain_colour))
+    throw InputError("render", "output.grain_colour",
+                     "unknown grain colour '" + s.grain_colour + "' (expected displacement, speed, hydraulic_force or none)");
+  (void)theme_for(s.theme);
+  Context& ctx = Context::instance();
+  ImFont* font = ctx.font();
+  const float fs = font->FontSize, row = fs + 7;
+  const Marks m = marks_of(v);
+  const std::string gmode = grain_mode(s);
+  const bool grain_bar = gmode != "none" && ((s.draw_grains && m.grains) || (hot_spots(s) && !v.disks.empty()));
+  const bool jet = s.axes && v.jet_height > 0;
+  const float pad = 6;
+  const float title_h = ctx.title_font()->FontSize + 10;
+  const float left = s.axes ? 26 + 44 : pad;               // vertical "y (m)" + tick labels
+  const float axis_h = s.axes ? fs + 10 : 0;               // x (m) ticks
+  const float xh_h = jet ? fs + 10 : 0;                    // x/H ticks
+  const float right = kBarColumn * (grain_bar ? 2 : 1) + pad;
+
   FrameLayout L;
-  const double scale = std::max(1e-9, std::min((x1 - x0) / v.lx, (y1 - y0) / v.ly));
-  const float fw = std::max(1.0f, std::round(static_cast<float>(v.lx * scale)));
+  // legend rows: the marks the scene has (fixed over a run), flowed into rows, then one row
+  // for the list of first movers when the scene has grains
+  std::vector<std::string> items;
+  if (s.legend) {
+    if (m.prominent) items.push_back("prominent surface grain");
+    if (s.draw_grains && m.grains) items.push_back("first mover (number: order of onset)");
+    if (m.nozzles) items.push_back("nozzle (inlet)");
+    if (s.arrows && !v.ux.empty() && !v.uy.empty())
+      items.push_back(s.quiver ? "velocity arrows (length and colour ~ speed)" : "velocity arrows (length ~ speed)");
+    if (s.draw_grains && m.grains && gmode == "none") items.push_back("grains (outline only)");
+  }
+  const float sample_w = 26;
+  const float max_w = static_cast<float>(w_);
+  std::vector<float> item_w;
+  for (auto& t : items) item_w.push_back(sample_w + 6 + text_size(font, t.c_str()).x + 18);
+  int rows = items.empty() ? 0 : 1;
+  {
+    float x = pad;
+    for (float w : item_w) {
+      if (x + w > max_w - pad && x > pad) { ++rows; x = pad; }
+      x += w;
+    }
+  }
+  const bool mover_row = s.legend && s.draw_grains && m.grains;
+  const float legend_h = (rows + (mover_row ? 1 : 0)) * row;
+  const float label_h = row;
+
+  // the field: as wide as the width allows, then as tall as the height allows
+  const float fixed_h = pad + title_h + axis_h + xh_h + label_h + legend_h + pad;
+  const float bars_min_h = 2 * fs + kClipArrow * 2 + 80;  // titles, triangles, a readable bar
+  double fw = std::max(16.0f, max_w - left - right);
+  double fh = fw * v.ly / v.lx;
+  const double max_fh = std::max(16.0, static_cast<double>(h_) - fixed_h);
+  if (fh > max_fh) {
+    fh = max_fh;
+    fw = fh * v.lx / v.ly;
+  }
+  fw = std::max(1.0, std::round(fw));
   L.px_per_m = fw / v.lx;
-  const float fh = std::max(1.0f, std::round(static_cast<float>(v.ly * L.px_per_m)));
-  L.field = {std::round(x0 + (x1 - x0 - fw) / 2), std::round(y0 + (y1 - y0 - fh) / 2), fw, fh};
-  L.title = {0, std::max(0.0f, L.field.y - title_h - 2), static_cast<float>(w_), title_h};
-  // the label sits under the domain (and its axis), not at the far bottom of a letterbox
-  L.label = {0, std::min(static_cast<float>(h_) - label_h, L.field.y + fh + bottom_axis + 2),
-             static_cast<float>(w_), label_h};
-  const float bar_h = std::min(y1 - y0, std::max(fh, 160.0f));
-  L.colour_bar = {L.field.x + fw + 24, std::round(L.field.y + (fh - bar_h) / 2), 20, bar_h};
+  fh = std::max(1.0, std::round(v.ly * L.px_per_m));
+  L.field = {left, pad + title_h, static_cast<float>(fw), static_cast<float>(fh)};
+  L.title = {0, pad, static_cast<float>(left + fw + right), title_h};
+  L.x_axis = {L.field.x, L.field.y + L.field.h + 1, L.field.w, axis_h};
+  L.xh_axis = {L.field.x, L.x_axis.y + axis_h, L.field.w, xh_h};
+  const float below = L.xh_axis.y + xh_h;
+  L.label = {0, below, static_cast<float>(left + fw + right), label_h};
+  L.legend = {0, below + label_h, static_cast<float>(left + fw + right), legend_h};
+  // colour bars beside the field; they may run down beside the axis bands of a flat domain
+  const float bar_top = L.field.y + 2 * fs + 3 + kClipArrow + 4;
+  const float bar_bottom = std::max(L.field.y + L.field.h, L.field.y + bars_min_h) - kClipArrow - 4;
+  const float bar_x = L.field.x + L.field.w + 14;
+  L.colour_bar = {bar_x, std::round(bar_top), kBarW, std::round(bar_bottom - bar_top)};
+  L.grain_bar = grain_bar ? PixelRect{bar_x + kBarColumn, L.colour_bar.y, kBarW, L.colour_bar.h} : PixelRect{0, 0, 0, 0};
+  // legend item boxes
+  {
+    float x = pad, y = L.legend.y;
+    for (std::size_t k = 0; k < items.size(); ++k) {
+      if (x + item_w[k] > max_w - pad && x > pad) { x = pad; y += row; }
+      LegendItem it;
+      it.text = items[k];
+      it.sample = {x, y + 2, sample_w, row - 4};
+      it.box = {x, y, item_w[k] - 18, row};
+      L.legend_items.push_back(it);
+      x += item_w[k];
+    }
+    if (mover_row) {
+      LegendItem it;
+      it.text = "first movers";
+      it.box = {pad, L.legend.y + L.legend.h - row, max_w - 2 * pad, row};
+      it.sample = {0, 0, 0, 0};
+      L.legend_items.push_back(it);
+    }
+  }
+  float content_h = std::max(L.legend.y + L.legend.h, L.colour_bar.y + L.colour_bar.h + kClipArrow + 4) + pad;
+  float content_w = left + static_cast<float>(fw) + right;
+  // even sizes (video encoders need them), never above the renderer's size
+  L.width = std::min(w_, (static_cast<int>(std::ceil(content_w)) + 1) / 2 * 2);
+  L.height = std::min(h_, (static_cast<int>(std::ceil(content_h)) + 1) / 2 * 2);
   return L;
 }
 
 Image FrameRenderer::render(const FrameView& v, const FrameStyle& s) {
   const FieldView& f = select_field(v, s.field);
   const FrameLayout L = layout(v, s);
-  const Colormap& map = colormap_for(s.field);
+  const Theme& th = theme_for(s.theme);
+  const bool hs = hot_spots(s);
+  const Colormap& map = hs ? greys() : colormap_for(s.field);
   ColourRange range{s.lo, s.hi};
-  if (!range.valid()) range = fix_range(f, s.field);
+  if (!range.valid()) range = fix_range(f, hs ? "speed" : s.field);
   if (!range.valid()) range = is_diverging(s.field) ? ColourRange{-1, 1} : ColourRange{0, 1};
+  const std::string gmode = grain_mode(s);
+  ColourRange grange{s.grain_lo, s.grain_hi};
+  if (hs || !grange.valid()) grange = grain_scale(v, gmode);
+  if (hs && s.grain_hi > s.grain_lo) grange = {s.grain_lo, s.grain_hi};
+  // muted: in signed-field frames the grains are drawn in greys, so an orange grain never
+  // reads as high pressure or positive vorticity
+  const bool muted = !hs && is_diverging(s.field);
+  const Colormap& gmap = muted ? greys() : grain_map();
+  auto gcolour = [&](float value) {
+    const double t = (value - grange.lo) / (grange.hi - grange.lo);
+    return muted ? gmap.at(1.0 - 0.75 * std::clamp(t, 0.0, 1.0)) : gmap.at(t);  // muted: light -> dark
+  };
 
   Context& ctx = Context::instance();
-  ctx.begin_frame(w_, h_, kBackground);
+  const int W = L.width, H = L.height;
+  ctx.begin_frame(W, H, th.background);
   const PixelRect& fr = L.field;
 
   // ---- GL layers: field, then disks (scissored to the domain) ----
   glEnable(GL_SCISSOR_TEST);
-  glScissor(static_cast<GLint>(fr.x), static_cast<GLint>(h_ - fr.y - fr.h),
-            static_cast<GLsizei>(fr.w), static_cast<GLsizei>(fr.h));
-  if (f.empty()) {
-    glClearColor(48 / 255.0f, 52 / 255.0f, 60 / 255.0f, 1);
+  glScissor(static_cast<GLint>(fr.x), static_cast<GLint>(H - fr.y - fr.h), static_cast<GLsizei>(fr.w),
+            static_cast<GLsizei>(fr.h));
+  if (f.empty() || s.quiver) {
+    const Rgb e = s.quiver ? Rgb{255, 255, 255} : th.empty_field;
+    glClearColor(e.r / 255.0f, e.g / 255.0f, e.b / 255.0f, 1);
     glClear(GL_COLOR_BUFFER_BIT);
   } else {
-    field_->draw(f, map, range.lo, range.hi, fr, w_, h_, kSolid);
+    field_->draw(f, map, range.lo, range.hi, fr, W, H, kSolid);
   }
 
-  float grain_ref = s.grain_speed_ref_mps;
-  if (!(grain_ref > 0))
-    for (const DiskDraw& d : v.disks)
-      if (d.kind == DiskKind::Grain) grain_ref = std::max(grain_ref, d.speed);
   std::vector<DiskInstance> inst;
   inst.reserve(v.disks.size() + 8);
-  std::vector<const DiskDraw*> first_movers;
+  float gmin = INFINITY, gmax = -INFINITY;  // grain colour values in this frame (clipping)
   for (const DiskDraw& d : v.disks) {
     DiskInstance k;
     k.cx = L.to_px_x(d.x);
@@ -123,47 +361,63 @@ Image FrameRenderer::render(const FrameView& v, const FrameStyle& s) {
     if (d.kind == DiskKind::Obstacle) {
       k.ring = std::clamp(k.radius * 0.15f, 1.0f, 2.0f);
       set4(k.fill, kObstacleFill);
+      if (hs && d.surface) {
+        const float val = grain_value(d, gmode);
+        gmin = std::min(gmin, val);
+        gmax = std::max(gmax, val);
+        set4(k.fill, gcolour(val));
+      }
       set4(k.line, kObstacleLine);
       inst.push_back(k);
       continue;
     }
     if (!s.draw_grains) continue;
     k.ring = std::clamp(k.radius * 0.2f, 1.0f, 1.5f);
-    set4(k.fill, lerp(kGrainRest, kGrainFast, grain_ref > 0 ? d.speed / grain_ref : 0.0f));
+    if (gmode == "none" || (hs && !d.surface)) {
+      set4(k.fill, kGrainPlain);
+    } else {
+      const float val = grain_value(d, gmode);
+      gmin = std::min(gmin, val);
+      gmax = std::max(gmax, val);
+      set4(k.fill, gcolour(val));
+    }
     set4(k.line, kGrainLine);
     inst.push_back(k);
   }
+  const std::vector<const DiskDraw*> movers = s.draw_grains ? first_movers(v) : std::vector<const DiskDraw*>{};
   if (s.draw_grains) {  // markers after all grains, so neighbours never hide them
     for (const DiskDraw& d : v.disks) {
-      if (d.kind != DiskKind::Grain) continue;
+      if (d.kind != DiskKind::Grain && !d.prominent) continue;
       const float cx = L.to_px_x(d.x), cy = L.to_px_y(d.y), r = static_cast<float>(d.r * L.px_per_m);
       if (d.prominent) {
         DiskInstance k{cx, cy, r + kProminentGap, kProminentWidth};
         set4(k.line, kProminent);
         inst.push_back(k);
       }
-      if (d.first_mover) {
-        DiskInstance k{cx, cy, r + kFirstMoverGap, kFirstMoverWidth};
-        set4(k.line, kFirstMover);
-        inst.push_back(k);
-        first_movers.push_back(&d);
-      }
+    }
+    for (const DiskDraw* d : movers) {
+      DiskInstance k{L.to_px_x(d->x), L.to_px_y(d->y), static_cast<float>(d->r * L.px_per_m) + kFirstMoverGap,
+                     kFirstMoverWidth};
+      set4(k.line, kFirstMover);
+      inst.push_back(k);
     }
   }
-  disks_->draw(inst, w_, h_);
+  disks_->draw(inst, W, H);
   glDisable(GL_SCISSOR_TEST);
 
-  // ---- ImGui overlay: vectors, nozzles, text, colour bar, axes ----
+  // ---- ImGui overlay: vectors, nozzles, text, colour bars, axes, legend ----
   ImDrawList* dl = ImGui::GetForegroundDrawList();
   ImFont* font = ctx.font();
   ImFont* tfont = ctx.title_font();
+  const ImU32 ink = col(th.ink);
   dl->PushClipRect(ImVec2(fr.x, fr.y), ImVec2(fr.x + fr.w, fr.y + fr.h), false);
-  if (s.arrows && !v.ux.empty() && !v.uy.empty() && v.ux.nx == v.uy.nx && v.ux.ny == v.uy.ny) {
+  const bool arrows = s.arrows && !v.ux.empty() && !v.uy.empty() && v.ux.nx == v.uy.nx && v.ux.ny == v.uy.ny;
+  if (arrows) {
     const int nx = v.ux.nx, ny = v.ux.ny;
     const float sp = static_cast<float>(std::max(6, s.arrow_spacing_px));
     const double cell_x = v.lx / nx, cell_y = v.ly / ny;
     struct Arrow { float x, y, ux, uy, speed; };
-    std::vector<Arrow> arrows;
+    std::vector<Arrow> list;
     float umax = 0;
     for (float py = fr.y + sp / 2; py < fr.y + fr.h; py += sp)
       for (float px = fr.x + sp / 2; px < fr.x + fr.w; px += sp) {
@@ -176,13 +430,14 @@ Image FrameRenderer::render(const FrameView& v, const FrameStyle& s) {
         if (!std::isfinite(a) || !std::isfinite(b)) continue;
         const float sp_mps = std::sqrt(a * a + b * b);
         umax = std::max(umax, sp_mps);
-        arrows.push_back({px, py, a, b, sp_mps});
+        list.push_back({px, py, a, b, sp_mps});
       }
     float ref = s.arrow_ref_mps;
     if (!(ref > 0)) ref = (s.field == "speed" && s.hi > s.lo) ? s.hi : umax;
     if (ref > 0) {
-      const ImU32 ac = IM_COL32(255, 255, 255, 220);
-      for (const Arrow& a : arrows) {
+      for (const Arrow& a : list) {
+        const ImU32 ac = s.quiver ? col(viridis().at((a.speed - range.lo) / (range.hi - range.lo)))
+                                  : IM_COL32(255, 255, 255, 220);
         const float len = std::min(1.5f * sp, 0.9f * sp * a.speed / ref);
         if (len < 2.0f) continue;
         const float dxn = a.ux / a.speed, dyn = -a.uy / a.speed;  // screen y is down
@@ -190,72 +445,145 @@ Image FrameRenderer::render(const FrameView& v, const FrameStyle& s) {
         const ImVec2 p1(a.x + 0.5f * len * dxn, a.y + 0.5f * len * dyn);
         const float hl = std::min(6.0f, 0.35f * len), hw = 0.5f * hl;
         const ImVec2 base(p1.x - hl * dxn, p1.y - hl * dyn);
-        dl->AddLine(p0, base, ac, 1.2f);
+        dl->AddLine(p0, base, ac, s.quiver ? 2.0f : 1.2f);
         dl->AddTriangleFilled(p1, ImVec2(base.x - hw * dyn, base.y + hw * dxn),
                               ImVec2(base.x + hw * dyn, base.y - hw * dxn), ac);
       }
     }
   }
-  for (const DiskDraw* d : first_movers) {
-    const float cx = L.to_px_x(d->x), cy = L.to_px_y(d->y);
-    const float a = std::max(3.0f, static_cast<float>(d->r * L.px_per_m) * 0.7f);
+  for (const DiskDraw* d : movers) {  // cross + onset number beside the ring
+    const float cx = L.to_px_x(d->x), cy = L.to_px_y(d->y), r = static_cast<float>(d->r * L.px_per_m);
+    const float a = std::max(3.0f, r * 0.7f);
     dl->AddLine(ImVec2(cx - a, cy - a), ImVec2(cx + a, cy + a), col(kFirstMover), 2.0f);
     dl->AddLine(ImVec2(cx - a, cy + a), ImVec2(cx + a, cy - a), col(kFirstMover), 2.0f);
+    if (d->first_mover_rank > 0) {
+      const std::string n = std::to_string(d->first_mover_rank);
+      const ImVec2 p(cx + r + kFirstMoverGap, cy - r - kFirstMoverGap - font->FontSize + 2);
+      for (auto [ox, oy] : {std::pair{-1, 0}, {1, 0}, {0, -1}, {0, 1}})  // dark outline: legible on any field
+        text(dl, font, ImVec2(p.x + ox, p.y + oy), IM_COL32(0, 0, 0, 255), n.c_str());
+      text(dl, font, p, col(kFirstMover), n.c_str());
+    }
   }
   dl->PopClipRect();
   for (const Segment& n : v.nozzles)
-    dl->AddLine(ImVec2(L.to_px_x(n.x0), L.to_px_y(n.y0)), ImVec2(L.to_px_x(n.x1), L.to_px_y(n.y1)),
-                col(kNozzle), 5.0f);
-  dl->AddRect(ImVec2(fr.x - 1, fr.y - 1), ImVec2(fr.x + fr.w + 1, fr.y + fr.h + 1),
-              IM_COL32(200, 200, 200, 255));
+    dl->AddLine(ImVec2(L.to_px_x(n.x0), L.to_px_y(n.y0)), ImVec2(L.to_px_x(n.x1), L.to_px_y(n.y1)), col(kNozzle), 5.0f);
+  dl->AddRect(ImVec2(fr.x - 1, fr.y - 1), ImVec2(fr.x + fr.w + 1, fr.y + fr.h + 1), col(th.frame));
 
-  const ImU32 tc = IM_COL32(235, 235, 235, 255);
   char buf[512];
   {
-    std::string t = (v.scene_name.empty() ? std::string("jeterosion") : v.scene_name) + "  -  " +
-                    s.field + (f.unit.empty() ? std::string() : " (" + f.unit + ")");
-    text(dl, tfont, ImVec2(fr.x, L.title.y + std::round((L.title.h - tfont->FontSize) / 2)), tc, t.c_str());
+    std::string what = hs ? std::string("hydraulic force on the surface grains, over the speed field")
+                          : s.field + (f.unit.empty() ? std::string() : " (" + f.unit + ")");
+    std::string t = (v.scene_name.empty() ? std::string("jeterosion") : v.scene_name) + "  -  " + what;
+    text(dl, tfont, ImVec2(fr.x, L.title.y + std::round((L.title.h - tfont->FontSize) / 2)), ink, t.c_str());
   }
-  std::snprintf(buf, sizeof buf, "t = %.4f s    U_in = %.3f m/s    effects: %s", v.time_s,
-                v.inlet_velocity, v.effects.empty() ? "-" : v.effects.c_str());
-  text(dl, font, ImVec2(fr.x, L.label.y + std::round((L.label.h - font->FontSize) / 2)), tc, buf);
+  std::snprintf(buf, sizeof buf, "t = %.4f s    U_in = %.3f m/s    effects: %s", v.time_s, v.inlet_velocity,
+                v.effects.empty() ? "-" : v.effects.c_str());
+  text(dl, font, ImVec2(fr.x, L.label.y + std::round((L.label.h - font->FontSize) / 2)), ink, buf);
 
   if (!f.empty()) {
-    const PixelRect& b = L.colour_bar;
-    for (int k = 0; k < 256; ++k) {
-      const float ya = b.y + b.h * (255 - k) / 256.0f, yb = b.y + b.h * (256 - k) / 256.0f;
-      dl->AddRectFilled(ImVec2(b.x, ya), ImVec2(b.x + b.w, yb), col(map.lut[k]));
-    }
-    dl->AddRect(ImVec2(b.x - 1, b.y - 1), ImVec2(b.x + b.w + 1, b.y + b.h + 1), tc);
-    for (double t : nice_ticks(range.lo, range.hi, 6)) {
-      const float y = b.y + b.h * static_cast<float>(1.0 - (t - range.lo) / (range.hi - range.lo));
-      dl->AddLine(ImVec2(b.x + b.w, y), ImVec2(b.x + b.w + 5, y), tc, 1.0f);
-      const std::string lab = format_tick(t);
-      text(dl, font, ImVec2(b.x + b.w + 8, y - font->FontSize / 2), tc, lab.c_str());
-    }
-    const std::string unit = f.unit.empty() ? s.field : f.unit;
-    const ImVec2 us = text_size(font, unit.c_str());
-    text(dl, font, ImVec2(b.x + b.w / 2 - us.x / 2, b.y - font->FontSize - 6), tc, unit.c_str());
+    float dlo = 0, dhi = 0;
+    const bool ext = field_extent(f, &dlo, &dhi);
+    const std::string unit = f.unit.empty() ? "-" : f.unit;
+    colour_bar(dl, font, L.colour_bar, map, range, ext && dlo < range.lo, ext && dhi > range.hi,
+               hs ? "speed" : s.quiver ? "arrow speed" : s.field, "(" + unit + ")", ink);
+  }
+  if (L.grain_bar.w > 0) {
+    Colormap bar = gmap;
+    if (muted)
+      for (int k = 0; k < 256; ++k) bar.lut[k] = gcolour(static_cast<float>(grange.lo + (grange.hi - grange.lo) * k / 255.0));
+    const std::string t1 = gmode == "hydraulic_force" ? "grain |F_h|" : gmode == "displacement" ? "grain displ." : "grain speed";
+    colour_bar(dl, font, L.grain_bar, bar, grange, gmin <= gmax && gmin < grange.lo, gmin <= gmax && gmax > grange.hi,
+               t1, "(" + grain_unit(gmode) + ")", ink);
   }
 
   if (s.axes) {
-    for (double t : nice_ticks(0, v.lx, std::max(2, static_cast<int>(fr.w / 90)))) {
-      const float x = L.to_px_x(t), y = fr.y + fr.h + 1;
-      dl->AddLine(ImVec2(x, y), ImVec2(x, y + 5), tc, 1.0f);
-      const std::string lab = format_tick(t);
+    const std::vector<double> xt = nice_ticks(0, v.lx, std::max(2, static_cast<int>(fr.w / 90)));
+    const std::vector<std::string> xl = format_ticks(xt);
+    for (std::size_t k = 0; k < xt.size(); ++k) {
+      const float x = L.to_px_x(xt[k]), y = fr.y + fr.h + 1;
+      dl->AddLine(ImVec2(x, y), ImVec2(x, y + 4), ink, 1.0f);
+      const std::string& lab = xl[k];
       const ImVec2 ts = text_size(font, lab.c_str());
-      text(dl, font, ImVec2(x - ts.x / 2, y + 7), tc, lab.c_str());
+      text(dl, font, ImVec2(std::round(x - ts.x / 2), y + 5), ink, lab.c_str());
     }
-    for (double t : nice_ticks(0, v.ly, std::max(2, static_cast<int>(fr.h / 70)))) {
-      const float y = L.to_px_y(t), x = fr.x - 1;
-      dl->AddLine(ImVec2(x - 5, y), ImVec2(x, y), tc, 1.0f);
-      const std::string lab = format_tick(t);
+    {
+      const ImVec2 ts = text_size(font, "x (m)");
+      text(dl, font, ImVec2(fr.x - 8 - ts.x, L.x_axis.y + 5), ink, "x (m)");
+    }
+    if (L.xh_axis.h > 0) {
+      const double H = v.jet_height, a = v.jet_axis_x;
+      const double lo = (0 - a) / H, hi = (v.lx - a) / H;
+      const std::vector<double> ht = nice_ticks(lo, hi, std::max(2, static_cast<int>(fr.w / 90)));
+      const std::vector<std::string> hl = format_ticks(ht);
+      for (std::size_t k = 0; k < ht.size(); ++k) {
+        const float x = L.to_px_x(a + ht[k] * H), y = L.xh_axis.y;
+        dl->AddLine(ImVec2(x, y), ImVec2(x, y + 4), ink, 1.0f);
+        const std::string& lab = hl[k];
+        const ImVec2 ts = text_size(font, lab.c_str());
+        text(dl, font, ImVec2(std::round(x - ts.x / 2), y + 5), ink, lab.c_str());
+      }
+      const ImVec2 ts = text_size(font, "x/H (-)");
+      text(dl, font, ImVec2(fr.x - 8 - ts.x, L.xh_axis.y + 5), ink, "x/H (-)");
+    }
+    const std::vector<double> yt = nice_ticks(0, v.ly, std::max(2, static_cast<int>(fr.h / 60)));
+    const std::vector<std::string> yl = format_ticks(yt);
+    for (std::size_t k = 0; k < yt.size(); ++k) {
+      const float y = L.to_px_y(yt[k]), x = fr.x - 1;
+      dl->AddLine(ImVec2(x - 4, y), ImVec2(x, y), ink, 1.0f);
+      const std::string& lab = yl[k];
       const ImVec2 ts = text_size(font, lab.c_str());
-      text(dl, font, ImVec2(x - 8 - ts.x, y - ts.y / 2), tc, lab.c_str());
+      text(dl, font, ImVec2(std::round(x - 6 - ts.x), std::round(y - ts.y / 2)), ink, lab.c_str());
     }
-    const ImVec2 xs = text_size(font, "x (m)");
-    text(dl, font, ImVec2(fr.x + fr.w - xs.x, fr.y + fr.h + 8 + font->FontSize), tc, "x (m)");
-    text(dl, font, ImVec2(std::max(2.0f, fr.x - 60), fr.y - font->FontSize - 4), tc, "y (m)");
+    text_vertical(dl, font, ImVec2(11, fr.y + fr.h / 2), ink, "y (m)", static_cast<float>(W));
+  }
+
+  // ---- legend ----
+  for (const LegendItem& it : L.legend_items) {
+    const PixelRect& sm = it.sample;
+    const ImVec2 c(sm.x + sm.w / 2, sm.y + sm.h / 2);
+    if (it.text == "first movers") {
+      std::string line = "first movers, in order of onset:";
+      if (movers.empty()) line += " none yet";
+      const float max_x = it.box.x + it.box.w;
+      float x = it.box.x;
+      const float y = it.box.y + std::round((it.box.h - font->FontSize) / 2);
+      text(dl, font, ImVec2(x, y), ink, line.c_str());
+      x += text_size(font, line.c_str()).x + 10;
+      for (std::size_t k = 0; k < movers.size(); ++k) {
+        std::string e = mover_label(*movers[k]) + (k + 1 < movers.size() ? ";" : "");
+        const float w = text_size(font, e.c_str()).x;
+        if (x + w > max_x - text_size(font, " ...").x) {
+          text(dl, font, ImVec2(x, y), ink, "...");
+          break;
+        }
+        text(dl, font, ImVec2(x, y), ink, e.c_str());
+        x += w + 8;
+      }
+      continue;
+    }
+    dl->AddRectFilled(ImVec2(sm.x, sm.y), ImVec2(sm.x + sm.w, sm.y + sm.h), col(kSwatch));
+    const float r = std::min(sm.w, sm.h) / 2 - 4;
+    if (it.text.rfind("prominent", 0) == 0) {
+      dl->AddCircleFilled(c, r - 2, col(kGrainPlain), 24);
+      dl->AddCircle(c, r, col(kProminent), 24, kProminentWidth);
+    } else if (it.text.rfind("first mover", 0) == 0) {
+      dl->AddCircle(c, r, col(kFirstMover), 24, kFirstMoverWidth);
+      const float a = r * 0.55f;
+      dl->AddLine(ImVec2(c.x - a, c.y - a), ImVec2(c.x + a, c.y + a), col(kFirstMover), 2.0f);
+      dl->AddLine(ImVec2(c.x - a, c.y + a), ImVec2(c.x + a, c.y - a), col(kFirstMover), 2.0f);
+    } else if (it.text.rfind("nozzle", 0) == 0) {
+      dl->AddLine(ImVec2(sm.x + 3, c.y), ImVec2(sm.x + sm.w - 3, c.y), col(kNozzle), 5.0f);
+    } else if (it.text.rfind("velocity", 0) == 0) {
+      const ImU32 ac = s.quiver ? col(viridis().lut[200]) : IM_COL32(255, 255, 255, 230);
+      dl->AddLine(ImVec2(sm.x + 3, c.y), ImVec2(sm.x + sm.w - 9, c.y), ac, 1.5f);
+      dl->AddTriangleFilled(ImVec2(sm.x + sm.w - 3, c.y), ImVec2(sm.x + sm.w - 9, c.y - 3),
+                            ImVec2(sm.x + sm.w - 9, c.y + 3), ac);
+    } else {
+      dl->AddCircleFilled(c, r, col(kGrainPlain), 24);
+      dl->AddCircle(c, r, col(kGrainLine), 24, 1.5f);
+    }
+    text(dl, font, ImVec2(sm.x + sm.w + 6, it.box.y + std::round((it.box.h - font->FontSize) / 2)), ink,
+         it.text.c_str());
   }
   return ctx.end_frame();
 }

@@ -49,6 +49,8 @@ void FrameSequence::add(const FrameView& v) {
     s.hi = t.range.hi;
     s.arrows = spec_.arrows && name == "speed";
     s.arrow_spacing_px = spec_.arrow_spacing_px;
+    s.grain_colour = spec_.grain_colour;
+    s.theme = spec_.theme;
     queue_->push((std::filesystem::path(spec_.dir) / frame_filename(name, index_)).string(),
                  renderer_.render(v, s));
   }

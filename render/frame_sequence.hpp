@@ -21,10 +21,12 @@ class PngQueue;
 
 struct FrameSequenceSpec {
   std::string dir;                              // frames directory (created if missing)
-  std::vector<std::string> fields{"speed"};     // speed | pressure | vorticity | ux | uy
+  std::vector<std::string> fields{"speed"};     // je::kFieldNames entries or hot_spots
   int w = 1024, h = 768;
   bool arrows = false;                          // on the speed frames (needs ux, uy)
   int arrow_spacing_px = 24;
+  std::string grain_colour = "displacement";    // FrameStyle::grain_colour
+  std::string theme = "dark";                   // FrameStyle::theme
   std::map<std::string, ColourRange> ranges;    // explicit ranges (e.g. from the scene)
   int warmup_frames = 5;
   int encoder_threads = 1;

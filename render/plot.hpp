@@ -1,6 +1,7 @@
 #pragma once
 // Figures: 2D line/marker/bar plots to PNG through the same OSMesa + ImGui context as the
-// frames (ImGui draw lists: anti-aliased lines, text). Shapes needed for the paper's
+// frames (ImGui draw lists: anti-aliased lines, text). One quantity per axis: a figure with
+// several units uses several panels. Shapes needed for the paper's
 // Figures 3-11: log-log centreline decay against analytic laws, profiles at several
 // heights, normalised collapse, two stacked panels sharing the width (Fig. 8/9), scatter
 // with error bars (Fig. 11), and bars for the per-stage time breakdown.
@@ -37,6 +38,12 @@ struct Plot {
   std::vector<std::pair<double, double>> circles;   // marked points: red circles at (x, y)
   std::vector<std::string> categories;              // non-empty: x tick k is categories[k]
   bool legend = true;
+  // Bars drawn horizontally: categories[k] labels row k (top to bottom), the bar's value runs
+  // along x (long category names stay legible, as in the per-stage time breakdown).
+  bool horizontal = false;
+  // Grouped error bars: series with yerr are shifted sideways by (k - (n-1)/2) * dodge_px so
+  // markers and bars at the same x do not hide each other (k: index among those series).
+  float dodge_px = 0;
 };
 
 struct Figure {
@@ -53,8 +60,21 @@ struct PanelGeometry {
   float to_px_y(double y) const;
 };
 
+// Every piece of text the figure draws, where it lands (pixels, top-left origin): what the
+// layout guarantees, and what tests check: no two boxes overlap and none but the legend's
+// enters an axes box. Margins follow the text (tick label widths, wrapped titles), ticks are
+// thinned until their labels fit, a legend too large for its axes goes below them.
+struct TextBox {
+  enum Kind { Title, XLabel, YLabel, XTick, YTick, Legend };
+  PixelRect box;
+  std::string text;
+  Kind kind = Title;
+  int panel = 0;
+};
+
 // Throws je::InputError for an empty figure, mismatched series lengths or bad sizes.
 std::vector<PanelGeometry> figure_layout(const Figure& f);
+std::vector<TextBox> figure_text(const Figure& f);
 Image render_figure(const Figure& f);
 void save_figure(const Figure& f, const std::string& path);  // PNG, atomic
 

@@ -68,4 +68,39 @@ std::string format_tick(double v) {
   return s;
 }
 
+std::vector<std::string> format_ticks(const std::vector<double>& ticks) {
+  std::vector<std::string> out;
+  double amax = 0;
+  for (double t : ticks)
+    if (std::isfinite(t)) amax = std::max(amax, std::abs(t));
+  const bool sci = amax >= 1e5 || (amax > 0 && amax < 1e-3);
+  const int ex = sci ? static_cast<int>(std::floor(std::log10(amax))) : 0;
+  const double scale = std::pow(10.0, -ex);
+  // fewest decimals at which every (scaled) tick is exact to 1e-6 of the largest
+  int dec = 0;
+  for (; dec < 12; ++dec) {
+    const double m = std::pow(10.0, dec);
+    bool exact = true;
+    for (double t : ticks) {
+      if (!std::isfinite(t)) continue;
+      const double v = t * scale * m;
+      exact = exact && std::abs(v - std::round(v)) <= 1e-6 * std::max(1.0, amax * scale * m);
+    }
+    if (exact) break;
+  }
+  for (double t : ticks) {
+    char buf[48];
+    if (!std::isfinite(t)) {
+      out.emplace_back("nan");
+      continue;
+    }
+    double v = t * scale;
+    if (std::abs(v) < 0.5 * std::pow(10.0, -dec)) v = 0;  // no "-0"
+    if (sci && v != 0) std::snprintf(buf, sizeof buf, "%.*fe%d", dec, v, ex);
+    else std::snprintf(buf, sizeof buf, "%.*f", dec, v);
+    out.emplace_back(v == 0 ? "0" : buf);
+  }
+  return out;
+}
+
 }  // namespace je::render

@@ -13,5 +13,10 @@ std::vector<double> nice_ticks(double lo, double hi, int target = 6);
 std::vector<double> log_ticks(double lo, double hi);
 // Short label: "%.4g" with -0 printed as 0 and exponent trimmed ("1e-03" -> "1e-3").
 std::string format_tick(double v);
+// Labels for one axis's ticks in one format with the decimals the steps need and no more
+// (0, 0.25, 0.5 -> "0", "0.25", "0.50"; 0.6, 0.62 -> "0.60", "0.62"): the fewest decimals at
+// which every tick prints exactly. Scientific with a common exponent when the largest |tick|
+// is >= 1e5 or < 1e-3 ("1.5e-4"). Adjacent labels always differ.
+std::vector<std::string> format_ticks(const std::vector<double>& ticks);
 
 }  // namespace je::render

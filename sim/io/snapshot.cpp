@@ -18,7 +18,7 @@ namespace {
 
 constexpr char kMagic[8] = {'J', 'E', 'S', 'N', 'A', 'P', 0, 0};
 constexpr char kEnd[8] = {'J', 'E', 'E', 'N', 'D', 0, 0, 0};
-constexpr const char* kFieldNames[] = {"speed", "pressure", "vorticity", "ux", "uy"};
+constexpr const char* kFieldNames[] = {"speed", "pressure", "vorticity", "ux", "uy", "shear"};
 
 class Writer {
  public:
@@ -112,11 +112,11 @@ void write_snapshot(const std::string& path, const FrameView& v) {
   w.str(v.scene_name);
   w.str(v.effects);
   for (double d : {v.time_s, v.inlet_velocity, v.lx, v.ly, v.dx, v.jet_axis_x}) w.put<double>(d);
-  const FieldView* fields[] = {&v.speed, &v.pressure, &v.vorticity, &v.ux, &v.uy};
+  const FieldView* fields[] = {&v.speed, &v.pressure, &v.vorticity, &v.ux, &v.uy, &v.shear};
   std::uint32_t nf = 0;
   for (const FieldView* f : fields) nf += !f->empty();
   w.put<std::uint32_t>(nf);
-  for (int k = 0; k < 5; ++k) {
+  for (int k = 0; k < 6; ++k) {
     if (fields[k]->empty()) continue;
     FieldView named = *fields[k];
     named.name = kFieldNames[k];  // the slot defines the name (readers restore by name)
@@ -181,7 +181,7 @@ Snapshot Snapshot::read(const std::string& path) {
   s.dx = r.get<double>("dx");
   s.jet_axis_x = r.get<double>("jet axis");
   const std::uint32_t nf = r.count("field count", 16);
-  if (nf > 5) r.fail("field count " + std::to_string(nf) + " > 5");
+  if (nf > 6) r.fail("field count " + std::to_string(nf) + " > 6");
   for (std::uint32_t k = 0; k < nf; ++k) {
     Field f;
     f.name = r.str("field name");
@@ -247,6 +247,7 @@ FrameView Snapshot::view() const {
     else if (f.name == "vorticity") v.vorticity = fv;
     else if (f.name == "ux") v.ux = fv;
     else if (f.name == "uy") v.uy = fv;
+    else if (f.name == "shear") v.shear = fv;
   }
   v.disks = disks;
   v.nozzles = nozzles;

@@ -11,6 +11,8 @@
 #define TOML_EXCEPTIONS 1
 #include <toml++/toml.h>
 
+#include "sim/view.hpp"  // kFieldNames: the field list render/ uses too
+
 namespace je::scene {
 
 // ---------------------------------------------------------------------------------------
@@ -536,7 +538,7 @@ SceneSpec build_spec(const toml::table& root, const Ctx& c) {
   // [output]
   auto out = section(c, root, "output");
   out.allow({"every", "fields", "frames", "series", "snapshots", "vtk", "frame_width", "frame_height", "arrows",
-             "track"});
+             "track", "grain_colour", "theme"});
   auto& o = s.output;
   o.every = out.number("every", 0.0, 0.0, HUGE_VAL, "s");
   o.fields = out.strings("fields");
@@ -548,15 +550,21 @@ SceneSpec build_spec(const toml::table& root, const Ctx& c) {
   o.frame_width = int(out.integer("frame_width", 1024, 64, 8192));
   o.frame_height = int(out.integer("frame_height", 768, 64, 8192));
   for (double id : out.numbers("track")) o.track.push_back(std::uint32_t(id));
-  const std::vector<std::string> field_names = {"speed", "pressure", "vorticity", "shear"};
-  for (auto* list : {&o.fields, &o.frames})
+  o.grain_colour = out.choice("grain_colour", "displacement", {"displacement", "speed", "hydraulic_force", "none"});
+  o.theme = out.choice("theme", "dark", {"dark", "light"});
+  std::vector<std::string> field_names(kFieldNames.begin(), kFieldNames.end());
+  std::vector<std::string> frame_names = field_names;
+  frame_names.emplace_back(kHotSpotsFrame);
+  for (auto* list : {&o.fields, &o.frames}) {
+    const auto& names = list == &o.fields ? field_names : frame_names;
     for (auto& f : *list)
-      if (std::find(field_names.begin(), field_names.end(), f) == field_names.end()) {
-        std::string near = nearest_key(f, field_names);
+      if (std::find(names.begin(), names.end(), f) == names.end()) {
+        std::string near = nearest_key(f, names);
         out.fail(list == &o.fields ? "fields" : "frames",
-                 "unknown field \"" + f + "\"; valid: " + Section::join(field_names) +
+                 "unknown field \"" + f + "\"; valid: " + Section::join(names) +
                      (near.empty() ? "" : "; did you mean \"" + near + "\"?"));
       }
+  }
   if ((!o.fields.empty() || !o.frames.empty()) && !fluid)
     out.fail(o.fields.empty() ? "frames" : "fields", "fluid fields need effect \"fluid\"");
   const std::vector<std::string> series_names = {"centreline", "profiles", "halfwidth", "energy", "trajectories",

@@ -93,13 +93,15 @@ struct CouplingSpec {
 
 struct OutputSpec {
   double every = 0;                     // s (0 = only at the end)
-  std::vector<std::string> fields;      // derived fields to compute: speed pressure vorticity shear
-  std::vector<std::string> frames;      // fields to render as PNG frames
+  std::vector<std::string> fields;      // derived fields to compute (names: je::kFieldNames, sim/view.hpp)
+  std::vector<std::string> frames;      // fields to render as PNG frames (je::kFieldNames)
   std::vector<std::string> series;      // named series: centreline profiles halfwidth energy trajectories surface grains
   bool snapshots = false;
   bool vtk = false;
   int frame_width = 1024, frame_height = 768;
   bool arrows = false;
+  std::string grain_colour = "displacement";  // displacement | speed | hydraulic_force | none
+  std::string theme = "dark";                 // dark (screen) | light (print)
   std::vector<std::uint32_t> track;     // grain ids for trajectories (empty: all if <= 20)
 };
 

@@ -53,10 +53,12 @@ Analysis::Analysis(const scene::SceneSpec& s, const units::Preflight& p, const D
   if (!fx_.empty()) {
     io::Json dummy;
     surface(fx_, fy_, fr_, prominent_fixed_, dummy, "fixed");
+    surface_fixed_ = surface_ids_;
   }
   if (s.has(Effect::Grains) && !sx_.empty()) {
     io::Json dummy;
     surface(sx_, sy_, sr_, prominent_grains_, dummy, "grains");
+    surface_grains_ = surface_ids_;
     // Candidates for first motion: the grains exposed to the fluid (surface grains), unless
     // onset.candidates = "all". Erosion starts at the surface; a deep grain shifting by 0.1 D is
     // compaction or creep of the regularised contacts, not erosion.
@@ -127,6 +129,13 @@ std::vector<std::size_t> Analysis::mover_ids() const {
   std::vector<std::size_t> v;
   if (onset_)
     for (auto& m : onset_->movers()) v.push_back(cand_[m.id]);
+  return v;
+}
+
+std::vector<double> Analysis::mover_times() const {
+  std::vector<double> v;
+  if (onset_)
+    for (auto& m : onset_->movers()) v.push_back(m.t);
   return v;
 }
 

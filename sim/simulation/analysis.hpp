@@ -55,6 +55,9 @@ class Analysis {
   void sample(const SeriesSample& smp);
   bool update_onset(double t, const double* x, const double* y, double inlet_velocity);
   std::vector<std::size_t> mover_ids() const;
+  std::vector<double> mover_times() const;  // s, onset time of each of mover_ids() (same order)
+  const std::vector<std::size_t>& surface_fixed() const { return surface_fixed_; }    // for frames
+  const std::vector<std::size_t>& surface_grains() const { return surface_grains_; }
   const std::vector<std::size_t>& prominent_fixed() const { return prominent_fixed_; }
   const std::vector<std::size_t>& prominent_grains() const { return prominent_grains_; }
 
@@ -77,6 +80,7 @@ class Analysis {
   std::vector<double> sx_, sy_, sr_;  // grains (settled)
   std::vector<std::size_t> prominent_fixed_, prominent_grains_;
   std::vector<std::size_t> surface_ids_;
+  std::vector<std::size_t> surface_fixed_, surface_grains_;  // surface ids of each disk set
   std::vector<std::size_t> cand_;     // grains watched for first motion
   double edge_margin_ = 0;           // m: candidates keep this far from the left/right sides
   std::vector<double> cx_, cy_;       // their current positions (gathered per check)

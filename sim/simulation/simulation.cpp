@@ -503,21 +503,42 @@ FrameView Simulation::view() {
     v.vorticity = fv(I.fields.vorticity, "vorticity", "1/s");
     v.ux = fv(I.fields.ux, "ux", "m/s");
     v.uy = fv(I.fields.uy, "uy", "m/s");
+    v.shear = fv(I.fields.shear, "shear", "Pa");
   }
+  for (auto& in : spec_.inlets) v.reference_velocity = std::max(v.reference_velocity, in.max_over(spec_.duration));
+  if (spec_.has(Effect::Fluid)) v.fluid_density = spec_.fluid.density;
+  if (!spec_.analysis.kind.empty())  // jet scenes: the frames get an x/H axis
+    v.jet_height = spec_.analysis.jet_height > 0 ? spec_.analysis.jet_height : spec_.ly;
   I.draw.clear();
   auto prominent = I.analysis->prominent_fixed();
+  auto has = [](const std::vector<std::size_t>& ids, std::size_t i) {
+    return std::find(ids.begin(), ids.end(), i) != ids.end();
+  };
+  // hydraulic force on the fixed disks (the surface hot spots of a fixed bed): one pass over
+  // the fixed links, as sample_series does
+  const bool fixed_forces = I.fluid && spec_.has(Effect::Obstacles) && !I.fixed.r.empty();
+  if (fixed_forces) I.fluid->update_fixed_forces();
   for (std::size_t i = 0; i < I.fixed.size(); ++i) {
     DiskDraw d;
     d.x = float(I.fixed.x[i]);
     d.y = float(I.fixed.y[i]);
     d.r = float(I.fixed.r[i]);
     d.kind = DiskKind::Obstacle;
-    d.prominent = std::find(prominent.begin(), prominent.end(), i) != prominent.end();
+    d.prominent = has(prominent, i);
+    d.id = std::uint32_t(i);
+    d.surface = has(I.analysis->surface_fixed(), i);
+    if (fixed_forces && i < I.fluid->fixed_fx.size()) {
+      d.hfx = float(I.fluid->fixed_fx[i]);
+      d.hfy = float(I.fluid->fixed_fy[i]);
+    }
     I.draw.push_back(d);
   }
   if (I.disks) {
     auto movers = I.analysis->mover_ids();
+    auto mover_t = I.analysis->mover_times();
     auto prom = I.analysis->prominent_grains();
+    const auto cfx = I.dem ? I.dem->contact_fx() : std::span<const double>{};
+    const auto cfy = I.dem ? I.dem->contact_fy() : std::span<const double>{};
     for (std::size_t i = 0; i < I.disks->size(); ++i) {
       DiskDraw d;
       d.x = float(I.disks->x[i]);
@@ -526,8 +547,28 @@ FrameView Simulation::view() {
       d.kind = DiskKind::Grain;
       d.speed = float(std::hypot(I.disks->vx[i], I.disks->vy[i]));
       d.displacement = float(std::hypot(I.disks->x[i] - I.settled_x[i], I.disks->y[i] - I.settled_y[i]));
-      d.first_mover = std::find(movers.begin(), movers.end(), i) != movers.end();
-      d.prominent = std::find(prom.begin(), prom.end(), i) != prom.end();
+      const auto m = std::find(movers.begin(), movers.end(), i);
+      d.first_mover = m != movers.end();
+      if (d.first_mover) {
+        d.first_mover_rank = int(m - movers.begin()) + 1;
+        d.first_mover_time = float(mover_t[std::size_t(m - movers.begin())]);
+      }
+      d.prominent = has(prom, i);
+      d.id = std::uint32_t(i);
+      d.vx = float(I.disks->vx[i]);
+      d.vy = float(I.disks->vy[i]);
+      d.omega = float(I.disks->omega[i]);
+      // fx_ext holds the fluid's load plus gravity and buoyancy (dem.body_force): take those off
+      const double bx = i < I.body_fx.size() ? I.body_fx[i] : 0, by = i < I.body_fy.size() ? I.body_fy[i] : 0;
+      if (spec_.has(Effect::Coupling)) {
+        d.hfx = float(I.disks->fx_ext[i] - bx);
+        d.hfy = float(I.disks->fy_ext[i] - by);
+      }
+      if (i < cfx.size()) {
+        d.cfx = float(cfx[i]);
+        d.cfy = float(cfy[i]);
+      }
+      d.surface = has(I.analysis->surface_grains(), i);
       I.draw.push_back(d);
     }
   }

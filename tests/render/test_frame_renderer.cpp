@@ -29,8 +29,10 @@ TEST_CASE("linear ramp renders the LUT colour of its cell", "[unit]") {
   s.hi = 1;
   Image img = renderer().render(o.v, s);
   const FrameLayout L = renderer().layout(o.v, s);
-  REQUIRE(img.w == 800);
-  REQUIRE(img.h == 500);
+  REQUIRE(img.w == L.width);
+  REQUIRE(img.h == L.height);
+  CHECK(img.w <= 800);
+  CHECK(img.h <= 500);
   int checked = 0, worst = 0;
   for (int i : {0, 17, 64, 128, 200, 255}) {
     // centre of cell i, middle row
@@ -92,7 +94,7 @@ TEST_CASE("grain outline lands at the grain radius", "[unit]") {
   const float cx = L.to_px_x(0.5), cy = L.to_px_y(0.5);
   const double r_px = 0.1 * L.px_per_m;
   // the fill at the centre is the rest colour
-  CHECK(channel_diff(img.at(static_cast<int>(cx), static_cast<int>(cy)), FrameRenderer::kGrainRest) <= 2);
+  CHECK(channel_diff(img.at(static_cast<int>(cx), static_cast<int>(cy)), grain_map().lut[0]) <= 2);
   int dark_at = -1;
   for (int k = 0; k < 2 * static_cast<int>(r_px); ++k) {
     const Rgb c = img.at(static_cast<int>(cx) + k, static_cast<int>(cy));
@@ -243,8 +245,9 @@ TEST_CASE("rendering is deterministic: same view, same bits", "[unit]") {
 }
 
 TEST_CASE("grain fill follows grain speed; dry scenes render without a field", "[unit]") {
-  // No fluid field (dry DEM scene): plain domain, no colour bar; a grain at the reference
-  // speed is filled with kGrainFast, one at rest with kGrainRest, an obstacle grey.
+  // No fluid field (dry DEM scene): plain domain, no colour bar; with grain_colour = speed on
+  // [0, 2] m/s a grain at 2 m/s is filled with the grain map's top, one at rest with its
+  // bottom, an obstacle grey.
   FrameView v;
   v.scene_name = "03_grain_pile";
   v.lx = 1.0;
@@ -254,19 +257,22 @@ TEST_CASE("grain fill follows grain speed; dry scenes render without a field", "
                               {0.8f, 0.25f, 0.08f, DiskKind::Obstacle, 0.0f, 0, false, false}};
   v.disks = disks;
   FrameStyle s;
-  s.grain_speed_ref_mps = 2.0f;
+  s.grain_colour = "speed";
+  s.grain_lo = 0;
+  s.grain_hi = 2.0f;
   const Image img = renderer().render(v, s);
   const FrameLayout L = renderer().layout(v, s);
   auto at = [&](double x) { return img.at(static_cast<int>(L.to_px_x(x)), static_cast<int>(L.to_px_y(0.25))); };
-  CHECK(channel_diff(at(0.2), FrameRenderer::kGrainRest) <= 2);
-  CHECK(channel_diff(at(0.5), FrameRenderer::kGrainFast) <= 2);
+  CHECK(channel_diff(at(0.2), grain_map().lut[0]) <= 2);
+  CHECK(channel_diff(at(0.5), grain_map().lut[255]) <= 2);
   CHECK(channel_diff(at(0.8), FrameRenderer::kObstacleFill) <= 2);
-  // no colour bar: its area is background
-  CHECK(channel_diff(img.at(static_cast<int>(L.colour_bar.x + 10), static_cast<int>(L.colour_bar.y + L.colour_bar.h / 2)),
+  // no field colour bar: its area is background (the grain bar is the next column)
+  CHECK(channel_diff(img.at(static_cast<int>(L.colour_bar.x + 8), static_cast<int>(L.colour_bar.y + L.colour_bar.h / 2)),
                      FrameRenderer::kBackground) <= 2);
   // draw_grains = false hides grains but keeps obstacles
   s.draw_grains = false;
   const Image img2 = renderer().render(v, s);
-  CHECK(channel_diff(img2.at(static_cast<int>(L.to_px_x(0.5)), static_cast<int>(L.to_px_y(0.25))), FrameRenderer::kGrainFast) > 50);
-  CHECK(channel_diff(img2.at(static_cast<int>(L.to_px_x(0.8)), static_cast<int>(L.to_px_y(0.25))), FrameRenderer::kObstacleFill) <= 2);
+  const FrameLayout L2 = renderer().layout(v, s);
+  CHECK(channel_diff(img2.at(static_cast<int>(L2.to_px_x(0.5)), static_cast<int>(L2.to_px_y(0.25))), grain_map().lut[255]) > 50);
+  CHECK(channel_diff(img2.at(static_cast<int>(L2.to_px_x(0.8)), static_cast<int>(L2.to_px_y(0.25))), FrameRenderer::kObstacleFill) <= 2);
 }
