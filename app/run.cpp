@@ -451,6 +451,7 @@ int run_main(const RunOptions& o) {
       st.hi = rg.hi;
       st.arrows = true;
       st.quiver = true;
+      st.arrow_ref_mps = 0.5f * rg.hi;  // half the jet speed is 0.9 spacing long: the slow flow shows too
       st.theme = "light";
       st.arrow_spacing_px = 18;
       render::write_png(out + "/plots/velocity_field_arrows.png", frames.r->render(sim->view(), st), 1);

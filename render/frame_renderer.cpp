@@ -87,7 +87,7 @@ std::vector<const DiskDraw*> first_movers(const FrameView& v) {
 std::string mover_label(const DiskDraw& d) {
   char b[96];
   if (d.first_mover_rank > 0)
-    std::snprintf(b, sizeof b, "%d: grain %u, t = %.3f s", d.first_mover_rank, d.id, d.first_mover_time);
+    std::snprintf(b, sizeof b, "%d: grain %u, %.3f s", d.first_mover_rank, d.id, d.first_mover_time);
   else
     std::snprintf(b, sizeof b, "grain %u", d.id);
   return b;
@@ -157,7 +157,7 @@ ColourRange grain_scale(const FrameView& v, const std::string& mode) {
   double hi = 0;
   if (mode == "displacement") hi = D;
   else if (mode == "speed") hi = U > 0 ? 0.1 * U : std::sqrt(9.81 * D);
-  else if (mode == "hydraulic_force") hi = (U > 0 && v.fluid_density > 0) ? 0.5 * v.fluid_density * U * U * D : 0;
+  else if (mode == "hydraulic_force") hi = (U > 0 && v.fluid_density > 0) ? 0.1 * v.fluid_density * U * U * D : 0;
   if (!(hi > 0)) hi = vmax;  // no scale in the view: this frame's largest value
   if (!(hi > 0)) hi = 1;
   return {0.0f, static_cast<float>(hi)};
@@ -542,7 +542,7 @@ Image FrameRenderer::render(const FrameView& v, const FrameStyle& s) {
     const PixelRect& sm = it.sample;
     const ImVec2 c(sm.x + sm.w / 2, sm.y + sm.h / 2);
     if (it.text == "first movers") {
-      std::string line = "first movers, in order of onset:";
+      std::string line = "first movers (order: grain id, onset time):";
       if (movers.empty()) line += " none yet";
       const float max_x = it.box.x + it.box.w;
       float x = it.box.x;

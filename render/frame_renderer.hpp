@@ -48,7 +48,10 @@ struct FrameStyle {
 //   displacement: [0, D_mean] (moved one mean diameter: clearly eroded; onset is 0.1 D)
 //   speed: [0, 0.1 U_ref] (U_ref: the run's peak inlet velocity, view.reference_velocity);
 //          dry scenes: [0, sqrt(g D_mean)], the speed of a fall through one diameter
-//   hydraulic_force: [0, 0.5 rho U_ref^2 D_mean] (dynamic pressure on one diameter, N/m)
+//   hydraulic_force: [0, 0.1 rho U_ref^2 D_mean] (N/m): a tenth of the dynamic pressure on
+//          one diameter. For the paper's Table 1 grain under a 0.6 m/s jet that is 0.09 N/m,
+//          about the submerged weight (rho_s - rho_f) g pi D^2 / 4 = 0.096 N/m, the force that
+//          lifts a grain; the largest surface-grain force of the erosion_onset scene was 0.093 N/m.
 // Falls back to [0, this frame's largest value] when the view lacks the scales (an old
 // snapshot). Cost: one pass over the disks.
 ColourRange grain_scale(const FrameView& v, const std::string& mode);

@@ -143,6 +143,7 @@ struct PanelPlan {
   bool legend = false;
   ImVec2 legend_pos;
   float legend_w = 0, legend_h = 0, legend_row = 0;
+  float left = 0, right = 0;  // margins used (stacked panels share the widest, so x axes align)
 };
 
 constexpr float kGap = 8;  // between texts and the axes, px
@@ -178,7 +179,7 @@ std::vector<Tick> make_ticks(const std::vector<double>& v) {
   return t;
 }
 
-PanelPlan plan_panel(const Plot& p, PixelRect box, int panel) {
+PanelPlan plan_panel(const Plot& p, PixelRect box, int panel, float min_left = 0, float min_right = 0) {
   check_plot(p);
   Context& ctx = Context::instance();
   ImFont* font = ctx.font();
@@ -261,10 +262,10 @@ PanelPlan plan_panel(const Plot& p, PixelRect box, int panel) {
   }
   float ytw = 0;
   for (auto& t : P.yt) ytw = std::max(ytw, text_size(font, t.label).x);
-  const float left = std::ceil(10 + (p.ylabel.empty() ? 0 : fs + 8) + ytw + kGap);
+  const float left = std::max(min_left, std::ceil(10 + (p.ylabel.empty() ? 0 : fs + 8) + ytw + kGap));
 
   // ---- x ticks: thinned until neighbours do not touch ----
-  float right = 24;
+  float right = std::max(24.0f, min_right);
   float aw = std::max(10.0f, box.w - left - right);
   auto x_fits = [&](const std::vector<Tick>& t, double x0, double x1, bool logx) {
     auto px = [&](double v) {
@@ -305,6 +306,8 @@ PanelPlan plan_panel(const Plot& p, PixelRect box, int panel) {
     aw = std::max(10.0f, box.w - left - right);
   }
   g.area = {box.x + left, box.y + top, std::floor(aw), std::floor(ah)};
+  P.left = left;
+  P.right = right;
   const PixelRect& a = g.area;
 
   // ---- texts ----
@@ -506,11 +509,17 @@ std::vector<PanelPlan> plan_figure(const Figure& f) {
   if (f.panels.empty()) throw InputError("plot", "panels", "figure has no panels");
   if (f.w < 100 || f.h < 80 * static_cast<int>(f.panels.size()) || f.w > 16384 || f.h > 16384)
     throw InputError("plot", "size", "figure size too small or too large for its panels");
-  std::vector<PanelPlan> out;
   const float ph = static_cast<float>(f.h) / f.panels.size();
+  auto box = [&](std::size_t k) { return PixelRect{0, std::round(ph * k), static_cast<float>(f.w), std::round(ph)}; };
+  float left = 0, right = 0;  // first pass: each panel's own margins; second: the widest for all
+  for (std::size_t k = 0; k < f.panels.size(); ++k) {
+    const PanelPlan p = plan_panel(f.panels[k], box(k), static_cast<int>(k));
+    left = std::max(left, p.left);
+    right = std::max(right, p.right);
+  }
+  std::vector<PanelPlan> out;
   for (std::size_t k = 0; k < f.panels.size(); ++k)
-    out.push_back(plan_panel(f.panels[k], PixelRect{0, std::round(ph * k), static_cast<float>(f.w), std::round(ph)},
-                             static_cast<int>(k)));
+    out.push_back(plan_panel(f.panels[k], box(k), static_cast<int>(k), left, right));
   return out;
 }
 

@@ -507,7 +507,7 @@ FrameView Simulation::view() {
   }
   for (auto& in : spec_.inlets) v.reference_velocity = std::max(v.reference_velocity, in.max_over(spec_.duration));
   if (spec_.has(Effect::Fluid)) v.fluid_density = spec_.fluid.density;
-  if (!spec_.analysis.kind.empty())  // jet scenes: the frames get an x/H axis
+  if (!spec_.inlets.empty())  // jet scenes: the frames get an x/H axis, H as the analysis takes it
     v.jet_height = spec_.analysis.jet_height > 0 ? spec_.analysis.jet_height : spec_.ly;
   I.draw.clear();
   auto prominent = I.analysis->prominent_fixed();

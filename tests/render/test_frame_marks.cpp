@@ -171,12 +171,12 @@ TEST_CASE("grain colour: chosen quantity on a fixed scale with its own bar", "[u
   CHECK(grain_scale(j.o.v, "speed").hi == Approx(0.1));
   img = renderer().render(j.o.v, s);
   CHECK(channel_diff(fill(img, L, 0.6), grain_map().at(0.5)) <= 3);
-  // hydraulic force: scale 0.5 rho U^2 D = 30 N/m
-  j.o.disks[1].hfx = 18;
-  j.o.disks[1].hfy = 24;  // |F| = 30
+  // hydraulic force: scale 0.1 rho U^2 D = 6 N/m
+  j.o.disks[1].hfx = 3.6f;
+  j.o.disks[1].hfy = 4.8f;  // |F| = 6
   j.o.v.disks = j.o.disks;
   s.grain_colour = "hydraulic_force";
-  CHECK(grain_scale(j.o.v, "hydraulic_force").hi == Approx(30));
+  CHECK(grain_scale(j.o.v, "hydraulic_force").hi == Approx(6));
   img = renderer().render(j.o.v, s);
   CHECK(channel_diff(fill(img, L, 0.6), grain_map().lut[255]) <= 3);
   // none: plain fill, no grain bar, a legend entry for the plain grains
@@ -263,12 +263,12 @@ TEST_CASE("jet scenes get an x/H axis under the metre axis", "[unit]") {
 
 TEST_CASE("hot_spots frame: surface disks filled by their hydraulic force", "[unit]") {
   JetFrame j;
-  j.o.disks[0].hfx = 30;  // surface grain a: |F| = 30 N/m = the scale's top
+  j.o.disks[0].hfx = 6;   // surface grain a: |F| = 6 N/m = the scale's top
   j.o.disks[1].hfx = 0;   // surface grain b: no force
-  j.o.disks[2].hfx = 30;  // not a surface grain: plain, whatever its force
+  j.o.disks[2].hfx = 6;   // not a surface grain: plain, whatever its force
   DiskDraw obstacle{0.15f, 0.1f, 0.03f, DiskKind::Obstacle, 0, 0, false, false};
   obstacle.surface = true;
-  obstacle.hfy = 15;  // half the scale
+  obstacle.hfy = 3;  // half the scale
   j.o.disks.push_back(obstacle);
   j.o.v.disks = j.o.disks;
   FrameStyle s;
