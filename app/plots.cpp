@@ -40,7 +40,8 @@ PlotSeries finite(PlotSeries s, bool positive = false) {
 }
 }  // namespace
 
-void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_seconds) {
+std::vector<std::pair<std::string, render::Figure>> run_figures(sim::Simulation& sim, double frame_seconds) {
+  std::vector<std::pair<std::string, render::Figure>> figs;
   auto tables = sim.result_tables();
   const auto& spec = sim.spec();
   // ---- per-stage time breakdown (any run): horizontal bars, the stage names legible ----
@@ -67,7 +68,7 @@ void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_
     f.panels.push_back(p);
     f.w = 1000;
     f.h = std::max(300, 110 + 30 * int(p.categories.size()));
-    render::save_figure(f, out + "/plots/time_breakdown.png");
+    figs.emplace_back("time_breakdown.png", f);
   }
   // ---- free jet: Figs. 3, 4, 5 ----
   if (tables.count("centreline") && tables.count("profiles")) {
@@ -103,12 +104,12 @@ void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_
     }
     Figure f;
     f.panels.push_back(p);
-    render::save_figure(f, out + "/plots/free_jet_centreline.png");
+    figs.emplace_back("free_jet_centreline.png", f);
 
     auto& pr = tables.at("profiles");
     Plot q;
     q.title = "Free jet velocity profiles at several heights (paper Fig. 4)";
-    q.xlabel = "x - x_axis (m)";
+    q.xlabel = "distance from the jet axis x - x_axis (m)";
     q.ylabel = "velocity magnitude (m/s)";
     const std::uint32_t colours[] = {0x1f77b4, 0xff7f0e, 0x2ca02c, 0xd62728, 0x9467bd, 0x8c564b, 0xe377c2};
     int k = 0;
@@ -120,12 +121,12 @@ void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_
       }
     Figure g;
     g.panels.push_back(q);
-    render::save_figure(g, out + "/plots/free_jet_profiles.png");
+    figs.emplace_back("free_jet_profiles.png", g);
   }
   if (tables.count("collapse")) {
     auto& c = tables.at("collapse");
     Plot p;
-    p.title = "Normalised profiles collapse onto sech^2 (paper Fig. 5)";
+    p.title = "Normalised profiles collapse onto sech\u00b2 (paper Fig. 5)";
     p.xlabel = "y / b_u (-)";
     p.ylabel = "u / u_m (-)";
     p.series.push_back(line("simulation (all heights)", c.column("y_over_b_half"), c.column("u_over_u_m"), 0x1f77b4,
@@ -136,10 +137,10 @@ void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_
       double ch = std::cosh(0.8814 * e);
       ey.push_back(1 / (ch * ch));
     }
-    p.series.push_back(line("Bickley sech^2(0.8814 y/b_u)", ex, ey, 0xd62728));
+    p.series.push_back(line("Bickley sech\u00b2(0.8814 y/b_u)", ex, ey, 0xd62728));
     Figure f;
     f.panels.push_back(p);
-    render::save_figure(f, out + "/plots/free_jet_collapse.png");
+    figs.emplace_back("free_jet_collapse.png", f);
   }
   // ---- jet on a fixed bed: Figs. 7, 8, 9 ----
   if (tables.count("impinging_centreline")) {
@@ -153,7 +154,7 @@ void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_
                                    0x000000, PlotSeries::Markers, PlotSeries::Cross)));
     Figure f;
     f.panels.push_back(p);
-    render::save_figure(f, out + "/plots/impinging_centreline.png");
+    figs.emplace_back("impinging_centreline.png", f);
   }
   if (tables.count("surface_profiles")) {
     auto& sp = tables.at("surface_profiles");
@@ -173,7 +174,7 @@ void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_
     Plot top = panel("Fluid velocity just above the granular surface (paper Fig. 8)", "speed (m/s)", "speed_m_per_s",
                      0x000000, PlotSeries::Line);
     Plot mid = panel("Pressure (relative to the mean)", "pressure (Pa)", "pressure_Pa", 0xd62728, PlotSeries::Dashed);
-    Plot she = panel("Shear stress", "shear stress (Pa)", "shear_stress_Pa", 0x1f77b4, PlotSeries::LineMarkers);
+    Plot she = panel("Shear stress", "shear stress (Pa)", "shear_stress_Pa", 0x1f77b4, PlotSeries::Line);
     Plot bottom;
     bottom.title = "Surface elevation; prominent grains in (-H, H) circled";
     bottom.xlabel = "x / H (-)";
@@ -196,7 +197,7 @@ void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_
     Figure f;
     f.panels = {top, mid, she, bottom};
     f.h = 1400;
-    render::save_figure(f, out + "/plots/surface_profiles.png");
+    figs.emplace_back("surface_profiles.png", f);
   }
   if (tables.count("grain_hot_spots")) {
     // one quantity per panel (three units): pressure gradient, shear stress, hydraulic force
@@ -221,7 +222,7 @@ void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_
                 panel("Hydraulic force on each surface grain (momentum exchange)", "force (N/m)",
                       "hydraulic_force_N_per_m", 0x1f77b4, PlotSeries::Diamond)};
     f.h = 1200;
-    render::save_figure(f, out + "/plots/grain_hot_spots.png");
+    figs.emplace_back("grain_hot_spots.png", f);
   }
   // ---- grains: energy and overlap ----
   auto series = sim.series();
@@ -249,8 +250,13 @@ void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_
     }
     Figure f;
     f.panels.push_back(p);
-    render::save_figure(f, out + "/plots/grain_energy.png");
+    figs.emplace_back("grain_energy.png", f);
   }
+  return figs;
+}
+
+void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_seconds) {
+  for (auto& [name, fig] : run_figures(sim, frame_seconds)) render::save_figure(fig, out + "/plots/" + name);
 }
 
 }  // namespace je::app

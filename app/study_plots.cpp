@@ -405,7 +405,6 @@ int write_study_plots(const std::string& dir, const Study& s, const CsvTable& re
     warn("no groups to plot (study.group_by is empty or no case finished); plots skipped");
     return 0;
   }
-  Axes a = pick_axes(s, groups);
   int written = 0;
   auto save = [&](const render::Figure& f, const std::string& name) {
     if (f.panels.empty() || f.panels[0].series.empty()) {
@@ -419,9 +418,16 @@ int write_study_plots(const std::string& dir, const Study& s, const CsvTable& re
       warn(name + " not drawn: " + e.what());
     }
   };
-  save(critical_velocity_figure(s, a, groups), "critical_velocity.png");
-  save(onset_locations_figure(s, a, results), "onset_locations.png");
+  for (auto& [name, fig] : study_figures(s, results, groups)) save(fig, name);
   return written;
+}
+
+std::vector<std::pair<std::string, render::Figure>> study_figures(const Study& s, const CsvTable& results,
+                                                                  const std::vector<GroupStats>& groups) {
+  if (s.group_by.empty() || groups.empty()) return {};
+  Axes a = pick_axes(s, groups);
+  return {{"critical_velocity.png", critical_velocity_figure(s, a, groups)},
+          {"onset_locations.png", onset_locations_figure(s, a, results)}};
 }
 
 }  // namespace je::app

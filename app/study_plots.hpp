@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "app/sweep.hpp"
+#include "render/plot.hpp"
 
 namespace je::app {
 
@@ -36,6 +37,10 @@ void write_summary_csv(const std::string& path, const Study& s, const std::vecto
 // Fig. 11) and plots/onset_locations.png (x/H of each case's first mover vs grain size, with
 // approximate shear-maximum references; paper Fig. 10). Never throws: returns the figures
 // written and appends a warning for each figure that could not be drawn (e.g. no GL context).
+// The two figures (file name, figure; a figure with no panels when there is nothing to plot),
+// exposed so tests can check titles, labels and layout without PNGs.
+std::vector<std::pair<std::string, render::Figure>> study_figures(const Study& s, const CsvTable& results,
+                                                                  const std::vector<GroupStats>& groups);
 int write_study_plots(const std::string& plot_dir, const Study& s, const CsvTable& results,
                       const std::vector<GroupStats>& groups, std::vector<std::string>* warnings);
 

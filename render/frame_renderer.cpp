@@ -471,8 +471,9 @@ Image FrameRenderer::render(const FrameView& v, const FrameStyle& s) {
 
   char buf[512];
   {
-    std::string what = hs ? std::string("hydraulic force on the surface grains, over the speed field")
-                          : s.field + (f.unit.empty() ? std::string() : " (" + f.unit + ")");
+    std::string what = hs         ? std::string("hydraulic force on the surface grains, over the speed field")
+                       : s.quiver ? std::string("velocity field (arrows: length and colour ~ speed)")
+                                  : s.field + (f.unit.empty() ? std::string() : " (" + f.unit + ")");
     std::string t = (v.scene_name.empty() ? std::string("jeterosion") : v.scene_name) + "  -  " + what;
     text(dl, tfont, ImVec2(fr.x, L.title.y + std::round((L.title.h - tfont->FontSize) / 2)), ink, t.c_str());
   }

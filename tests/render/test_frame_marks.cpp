@@ -352,3 +352,35 @@ TEST_CASE("quiver figure: arrows coloured by speed on white, not the colour fram
   CHECK(count_colour(q, L.field, Rgb{255, 255, 255}, 2) > 0.5 * L.field.w * L.field.h);
   CHECK(count_colour(q, L.field, viridis().at(0.8), 20) > 100);
 }
+
+TEST_CASE("every name of the shared field list renders (the list scene validation uses)", "[unit]") {
+  auto o = test::ramp_frame(32, 16, 1.0, 0.5);
+  o.ux = o.speed;
+  o.uy = o.pressure;
+  o.v.ux = {o.ux, 32, 16, "ux", "m/s"};
+  o.v.uy = {o.uy, 32, 16, "uy", "m/s"};
+  o.v.vorticity = {o.pressure, 32, 16, "vorticity", "1/s"};
+  o.v.shear = {o.speed, 32, 16, "shear", "Pa"};
+  for (std::string_view f : kFieldNames) {
+    INFO(f);
+    FrameStyle s;
+    s.field = std::string(f);
+    CHECK(!select_field(o.v, s.field).empty());
+    const Image img = renderer().render(o.v, s);
+    const FrameLayout L = renderer().layout(o.v, s);
+    // the field is drawn: its centre is not the empty-field grey
+    CHECK(channel_diff(img.at(int(L.field.x + L.field.w * 0.8), int(L.field.y + L.field.h / 2)),
+                       theme_for("dark").empty_field) > 10);
+  }
+  FrameStyle hs;
+  hs.field = "hot_spots";
+  CHECK_NOTHROW(renderer().render(o.v, hs));
+  FrameStyle bad;
+  bad.field = "temperature";
+  try {
+    renderer().render(o.v, bad);
+    FAIL("no error for an unknown field");
+  } catch (const je::InputError& e) {
+    CHECK(std::string(e.what()).find("shear") != std::string::npos);  // the message lists the names
+  }
+}
