@@ -543,14 +543,16 @@ Image FrameRenderer::render(const FrameView& v, const FrameStyle& s) {
     const PixelRect& sm = it.sample;
     const ImVec2 c(sm.x + sm.w / 2, sm.y + sm.h / 2);
     if (it.text == "first movers") {
+      const bool known = std::any_of(movers.begin(), movers.end(), [](const DiskDraw* d) { return d->first_mover_rank > 0; });
       std::string line = "first movers (order: grain id, onset time):";
       if (movers.empty()) line += " none yet";
+      else if (!known) line = "first movers marked (their order, ids and onset times are not stored in snapshots)";
       const float max_x = it.box.x + it.box.w;
       float x = it.box.x;
       const float y = it.box.y + std::round((it.box.h - font->FontSize) / 2);
       text(dl, font, ImVec2(x, y), ink, line.c_str());
       x += text_size(font, line.c_str()).x + 10;
-      for (std::size_t k = 0; k < movers.size(); ++k) {
+      for (std::size_t k = 0; known && k < movers.size(); ++k) {
         std::string e = mover_label(*movers[k]) + (k + 1 < movers.size() ? ";" : "");
         const float w = text_size(font, e.c_str()).x;
         if (x + w > max_x - text_size(font, " ...").x) {
