@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "render/plot.hpp"
 #include "sim/simulation/simulation.hpp"
@@ -39,15 +40,16 @@ PlotSeries finite(PlotSeries s, bool positive = false) {
 }
 }  // namespace
 
-void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_seconds) {
+std::vector<std::pair<std::string, render::Figure>> run_figures(sim::Simulation& sim, double frame_seconds) {
+  std::vector<std::pair<std::string, render::Figure>> figs;
   auto tables = sim.result_tables();
   const auto& spec = sim.spec();
-  // ---- per-stage time breakdown (any run) ----
+  // ---- per-stage time breakdown (any run): horizontal bars, the stage names legible ----
   {
     Plot p;
-    p.title = "Time per stage: " + spec.name;
-    p.xlabel = "stage";
-    p.ylabel = "wall time (s)";
+    p.title = "Wall time per stage: " + spec.name;
+    p.xlabel = "wall time (s)";
+    p.horizontal = true;
     PlotSeries bars;
     bars.style = PlotSeries::Bars;
     bars.rgb = 0x4c72b0;
@@ -64,9 +66,9 @@ void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_
     p.legend = false;
     Figure f;
     f.panels.push_back(p);
-    f.w = 1200;
-    f.h = 600;
-    render::save_figure(f, out + "/plots/time_breakdown.png");
+    f.w = 1000;
+    f.h = std::max(300, 110 + 30 * int(p.categories.size()));
+    figs.emplace_back("time_breakdown.png", f);
   }
   // ---- free jet: Figs. 3, 4, 5 ----
   if (tables.count("centreline") && tables.count("profiles")) {
@@ -102,12 +104,12 @@ void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_
     }
     Figure f;
     f.panels.push_back(p);
-    render::save_figure(f, out + "/plots/free_jet_centreline.png");
+    figs.emplace_back("free_jet_centreline.png", f);
 
     auto& pr = tables.at("profiles");
     Plot q;
     q.title = "Free jet velocity profiles at several heights (paper Fig. 4)";
-    q.xlabel = "x - x_axis (m)";
+    q.xlabel = "distance from the jet axis x - x_axis (m)";
     q.ylabel = "velocity magnitude (m/s)";
     const std::uint32_t colours[] = {0x1f77b4, 0xff7f0e, 0x2ca02c, 0xd62728, 0x9467bd, 0x8c564b, 0xe377c2};
     int k = 0;
@@ -119,12 +121,12 @@ void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_
       }
     Figure g;
     g.panels.push_back(q);
-    render::save_figure(g, out + "/plots/free_jet_profiles.png");
+    figs.emplace_back("free_jet_profiles.png", g);
   }
   if (tables.count("collapse")) {
     auto& c = tables.at("collapse");
     Plot p;
-    p.title = "Normalised profiles collapse onto sech^2 (paper Fig. 5)";
+    p.title = "Normalised profiles collapse onto sech\u00b2 (paper Fig. 5)";
     p.xlabel = "y / b_u (-)";
     p.ylabel = "u / u_m (-)";
     p.series.push_back(line("simulation (all heights)", c.column("y_over_b_half"), c.column("u_over_u_m"), 0x1f77b4,
@@ -135,10 +137,10 @@ void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_
       double ch = std::cosh(0.8814 * e);
       ey.push_back(1 / (ch * ch));
     }
-    p.series.push_back(line("Bickley sech^2(0.8814 y/b_u)", ex, ey, 0xd62728));
+    p.series.push_back(line("Bickley sech\u00b2(0.8814 y/b_u)", ex, ey, 0xd62728));
     Figure f;
     f.panels.push_back(p);
-    render::save_figure(f, out + "/plots/free_jet_collapse.png");
+    figs.emplace_back("free_jet_collapse.png", f);
   }
   // ---- jet on a fixed bed: Figs. 7, 8, 9 ----
   if (tables.count("impinging_centreline")) {
@@ -152,7 +154,7 @@ void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_
                                    0x000000, PlotSeries::Markers, PlotSeries::Cross)));
     Figure f;
     f.panels.push_back(p);
-    render::save_figure(f, out + "/plots/impinging_centreline.png");
+    figs.emplace_back("impinging_centreline.png", f);
   }
   if (tables.count("surface_profiles")) {
     auto& sp = tables.at("surface_profiles");
@@ -172,7 +174,7 @@ void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_
     Plot top = panel("Fluid velocity just above the granular surface (paper Fig. 8)", "speed (m/s)", "speed_m_per_s",
                      0x000000, PlotSeries::Line);
     Plot mid = panel("Pressure (relative to the mean)", "pressure (Pa)", "pressure_Pa", 0xd62728, PlotSeries::Dashed);
-    Plot she = panel("Shear stress", "shear stress (Pa)", "shear_stress_Pa", 0x1f77b4, PlotSeries::LineMarkers);
+    Plot she = panel("Shear stress", "shear stress (Pa)", "shear_stress_Pa", 0x1f77b4, PlotSeries::Line);
     Plot bottom;
     bottom.title = "Surface elevation; prominent grains in (-H, H) circled";
     bottom.xlabel = "x / H (-)";
@@ -195,48 +197,66 @@ void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_
     Figure f;
     f.panels = {top, mid, she, bottom};
     f.h = 1400;
-    render::save_figure(f, out + "/plots/surface_profiles.png");
+    figs.emplace_back("surface_profiles.png", f);
   }
   if (tables.count("grain_hot_spots")) {
+    // one quantity per panel (three units): pressure gradient, shear stress, hydraulic force
     auto& g = tables.at("grain_hot_spots");
-    Plot top;
-    top.title = "Per surface grain: largest pressure gradient and shear stress around it (paper Fig. 9)";
-    top.xlabel = "x / H (-)";
-    top.ylabel = "grad p / 1000 (Pa/m), shear (Pa)";
-    auto gp = g.column("max_pressure_gradient_Pa_per_m");
-    for (auto& v : gp) v /= 1000;
-    top.series.push_back(finite(line("max pressure gradient / 1000 (Pa/m)", g.column("x_over_H"), gp, 0xd62728,
-                                     PlotSeries::Markers, PlotSeries::Square)));
-    top.series.push_back(finite(line("max shear stress (Pa)", g.column("x_over_H"), g.column("max_shear_stress_Pa"),
-                                     0x000000, PlotSeries::Markers, PlotSeries::Cross)));
-    top.xmin = -2;
-    top.xmax = 2;
-    Plot bottom;
-    bottom.title = "Integrated hydraulic force on each surface grain (momentum exchange)";
-    bottom.xlabel = "x / H (-)";
-    bottom.ylabel = "|F| (N/m)";
-    bottom.series.push_back(finite(line("hydraulic force (N/m)", g.column("x_over_H"), g.column("hydraulic_force_N_per_m"),
-                                        0x1f77b4, PlotSeries::Markers, PlotSeries::Diamond)));
-    bottom.xmin = -2;
-    bottom.xmax = 2;
+    auto panel = [&](std::string title, std::string ylabel, const char* col, std::uint32_t rgb, PlotSeries::Marker m) {
+      Plot p;
+      p.title = std::move(title);
+      p.xlabel = "x / H (-)";
+      p.ylabel = ylabel;
+      p.series.push_back(finite(line(ylabel, g.column("x_over_H"), g.column(col), rgb, PlotSeries::Markers, m)));
+      p.xmin = -2;
+      p.xmax = 2;
+      p.vlines = {-1, 1};
+      p.legend = false;
+      return p;
+    };
     Figure f;
-    f.panels = {top, bottom};
-    f.h = 900;
-    render::save_figure(f, out + "/plots/grain_hot_spots.png");
+    f.panels = {panel("Largest pressure gradient around each surface grain (paper Fig. 9)", "pressure gradient (Pa/m)",
+                      "max_pressure_gradient_Pa_per_m", 0xd62728, PlotSeries::Square),
+                panel("Largest shear stress around each surface grain", "shear stress (Pa)", "max_shear_stress_Pa",
+                      0x000000, PlotSeries::Cross),
+                panel("Hydraulic force on each surface grain (momentum exchange)", "force (N/m)",
+                      "hydraulic_force_N_per_m", 0x1f77b4, PlotSeries::Diamond)};
+    f.h = 1200;
+    figs.emplace_back("grain_hot_spots.png", f);
   }
   // ---- grains: energy and overlap ----
   auto series = sim.series();
   if (series.count("energy")) {
     auto& e = series.at("energy");
     Plot p;
-    p.title = "Grain kinetic energy";
-    p.xlabel = "t (s)";
+    p.title = "Kinetic energy of the grains";
+    p.xlabel = "time t (s)";
     p.ylabel = "kinetic energy (J/m)";
-    p.series.push_back(finite(line("kinetic energy", e.column("t_s"), e.column("kinetic_energy_J_per_m"), 0x1f77b4)));
+    // markers: the samples are the output cadence (output.every), the line only joins them
+    p.series.push_back(finite(line("kinetic energy of all grains", e.column("t_s"), e.column("kinetic_energy_J_per_m"),
+                                   0x1f77b4, PlotSeries::LineMarkers, PlotSeries::Circle)));
+    double t_onset = NAN, id = NAN;
+    for (auto& [k, v] : sim.scalars()) {
+      if (k == "onset.time_s") t_onset = v;
+      if (k == "onset.grain_id") id = v;
+    }
+    if (std::isfinite(t_onset) && !p.series[0].y.empty()) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (double y : p.series[0].y) { lo = std::min(lo, y); hi = std::max(hi, y); }
+      char b[128];
+      std::snprintf(b, sizeof b, "onset: grain %.0f moved first, t = %.3f s", id, t_onset);
+      PlotSeries m = line(b, {t_onset, t_onset}, {lo, hi}, 0xd62728, PlotSeries::Dashed);
+      p.series.push_back(m);
+    }
     Figure f;
     f.panels.push_back(p);
-    render::save_figure(f, out + "/plots/grain_energy.png");
+    figs.emplace_back("grain_energy.png", f);
   }
+  return figs;
+}
+
+void write_run_plots(const std::string& out, sim::Simulation& sim, double frame_seconds) {
+  for (auto& [name, fig] : run_figures(sim, frame_seconds)) render::save_figure(fig, out + "/plots/" + name);
 }
 
 }  // namespace je::app
