@@ -90,8 +90,10 @@ int bench_main(const BenchOptions& o) {
     io::Json bw = io::Json::object();
     std::vector<double> bwt, bwnt;
     for (int t : threads) {
-      const double gb = lbm::stream_triad_bandwidth_gbs(t);
-      const double nt = lbm::stream_triad_nt_bandwidth_gbs(t);
+      // --quick: 3 x 64 MiB arrays (still beyond the caches), fast to set up.
+      const std::size_t elems = std::size_t(1) << (o.quick ? 23 : 25);
+      const double gb = lbm::stream_triad_bandwidth_gbs(t, elems);
+      const double nt = lbm::stream_triad_nt_bandwidth_gbs(t, elems);
       bwt.push_back(gb);
       bwnt.push_back(nt);
       bw[std::to_string(t) + "_threads_GB_per_s"] = gb;
@@ -109,7 +111,8 @@ int bench_main(const BenchOptions& o) {
     for (int n : sizes)
       for (std::size_t ti = 0; ti < threads.size(); ++ti)
         for (int fp = 0; fp < 2; ++fp) {
-          const lbm::KernelRates k = lbm::measure_kernels(fp == 1, n, n, threads[ti], secs);
+          const lbm::KernelRates k =
+              lbm::measure_kernels(fp == 1, n, n, threads[ti], o.quick ? 0.05 : secs);
           const double roof = bwnt[ti] > 0 ? bwnt[ti] * 1e3 / (fp ? 72.0 : 144.0) : 0;
           auto line = [&](const std::string& name, double ml) {
             std::printf("  %-5d %-3d %-6s %-7s %8.1f %6.2fx %5.0f%%\n", n, threads[ti],

@@ -23,8 +23,8 @@ double now_s() {
 }
 }  // namespace
 
-double stream_triad_bandwidth_gbs(int threads) {
-  const std::size_t n = std::size_t(1) << 25;
+double stream_triad_bandwidth_gbs(int threads, std::size_t elements) {
+  const std::size_t n = elements;
   std::unique_ptr<double[]> a(new double[n]), b(new double[n]), c(new double[n]);
   double* __restrict pa = a.get();
   double* __restrict pb = b.get();
@@ -49,11 +49,12 @@ double stream_triad_bandwidth_gbs(int threads) {
   return 24.0 * double(n) / best * 1e-9;
 }
 
-double stream_triad_nt_bandwidth_gbs(int threads) {
+double stream_triad_nt_bandwidth_gbs(int threads, std::size_t elements) {
 #if !defined(__SSE2__)
+  (void)threads, (void)elements;
   return 0;
 #else
-  const std::size_t n = std::size_t(1) << 25;
+  const std::size_t n = (elements + 7) / 8 * 8;  // whole 64-byte lines
   auto alloc = [&] { return static_cast<double*>(std::aligned_alloc(64, n * sizeof(double))); };
   double* __restrict pa = alloc();
   double* __restrict pb = alloc();
@@ -197,7 +198,8 @@ KernelRates kernels_impl(int nx, int ny, int threads, double seconds) {
       nt[m] = pick_stream_collide_streaming<T>(p);
     }
     const std::size_t cells = std::size_t(nx) * ny;
-    const int steps = std::max(2, int(3e7 / double(cells)));  // ~0.1 s per block at 300 MLUPS
+    // Steps per block: about seconds / 3 at 100 MLUPS (0.3 s for the default 1.5 s).
+    const int steps = std::max(2, int(seconds * 1e8 / 3 / double(cells)));
     auto block = [&](auto&& one_step) {
       one_step();  // re-warm after the other kernel's block
       const double t0 = now_s();
