@@ -99,7 +99,7 @@ Consts<T> make_consts(const CollisionParams& p) {
 // T-typed data (9 loads + 9 stores per cell), so the vectoriser picks the natural factor
 // (64 / sizeof(T) cells per zmm vector with AVX-512): a 1-byte flag in this loop would set the
 // factor to 64 cells (the narrowest type decides) and make every value take 8 (double) or 4
-// (float) registers, which spilled (626 zmm stack accesses in BGK double before, 1 now).
+// (float) registers, which spilled (626 zmm stack accesses in BGK double before, 6 now).
 // tests/lbm/check_vf.cmake checks the factor in the vectoriser's report (the marked loop).
 // Kept out of line (one call per row or chunk): one vectorised copy per variant, which the
 // report check counts.
