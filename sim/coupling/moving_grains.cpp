@@ -251,15 +251,27 @@ template <class T>
 void MovingGrains<T>::relink_of(std::size_t b, const BodyMotion& m) {
   const Grid& g = grid_;
   const double X = m.x[b], Y = m.y[b], r = m.r[b];
+  const long stride = g.stride();
   for (GrainLink& l : grain_links_[b]) {
+    // circle_link_fraction (geometry.hpp) and the grazing fallback to 1 written without
+    // branches (the Bouzidi branch of neighbouring links is random: a mispredicted branch per
+    // link cost more than the arithmetic). Same values.
     const int q = l.q;
-    double d = circle_link_fraction(g.image_dx(l.x + 0.5 - X), g.image_dy(l.y + 0.5 - Y), q, 0.0,
-                                    0.0, r);
-    if (!(d > 0)) d = 1.0;  // grazing link at round-off
-    l.delta = float(std::min(d, 1.0));
-    l.kind = double(l.delta) < 0.5 ? (l.second_fluid ? 2 : 0) : 1;
-    l.cell2 = l.kind == 2 ? std::uint32_t(long(l.cell) - g.offset(q)) : l.cell;
-    l.q2 = std::uint8_t(l.kind == 1 ? lbm::kOpp[q] : q);
+    const double ex = lbm::kCx[q], ey = lbm::kCy[q];
+    const double px = g.image_dx(l.x + 0.5 - X), py = g.image_dy(l.y + 0.5 - Y);
+    const double a = ex * ex + ey * ey;
+    const double bq = ex * px + ey * py;
+    const double c = px * px + py * py - r * r;
+    const double disc = bq * bq - a * c;
+    const double t0 = (-bq - std::sqrt(std::max(disc, 0.0))) / a;
+    const bool crosses = c > 0 && disc >= 0 && t0 > 0 && t0 <= 1;
+    const float df = float(crosses ? t0 : 1.0);
+    const bool lo = double(df) < 0.5, k2 = lo && l.second_fluid;
+    l.delta = df;
+    l.kind = std::uint8_t(k2 ? 2 : (lo ? 0 : 1));
+    const long o = (long(lbm::kCx[q]) + long(lbm::kCy[q]) * stride) * long(k2);
+    l.cell2 = std::uint32_t(long(l.cell) - o);
+    l.q2 = std::uint8_t(lo ? q : lbm::kOpp[q]);
   }
   link_x_[b] = X;
   link_y_[b] = Y;
