@@ -19,10 +19,6 @@ namespace {
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 constexpr std::uint32_t kReleasing = kNone - 1;
 constexpr std::size_t kMaxWarnings = 100;
-// Above this many grains to rebuild or re-fraction in one update the per-grain passes run in
-// parallel; below, an OpenMP fork/join (~5-10 us on a quiet machine, up to a scheduler time
-// slice on a loaded one) is not repaid by the work (~1-3 us per grain).
-constexpr std::size_t kParallelGrains = 128;
 // dirty_ bits: links now; cover at the next update; (while marking) a cell released inside the
 // grain's circle, which it may take over, so its cover is recomputed at the next update.
 constexpr std::uint8_t kDirtyNow = 1, kDirtyCover = 2, kReleasedInside = 4;
@@ -335,7 +331,7 @@ void MovingGrains<T>::rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool fi
   const long nt = long(todo_.size());
 
   // 1. New cover per grain to rebuild (parallel only for many grains; per-grain buffers).
-#pragma omp parallel for schedule(dynamic, 8) if (todo_.size() > kParallelGrains)
+#pragma omp parallel for schedule(dynamic, 8) if (todo_.size() > opt_.parallel_grains)
   for (long k = 0; k < nt; ++k) {
     const std::uint32_t b = todo_[k];
     clipped_[b] = cover_of(b, m, flags);
@@ -475,7 +471,7 @@ void MovingGrains<T>::rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool fi
   for (const std::uint32_t b : full_) mark_[b] = 0;
   const long nl = long(full_.size()), nrl = long(nr);
   rebuilt_ = full_.size() + relink_.size();
-  const bool par = full_.size() + relink_.size() > kParallelGrains;
+  const bool par = full_.size() + relink_.size() > opt_.parallel_grains;
 #pragma omp parallel if (par)
   {
 #pragma omp for schedule(dynamic, 8) nowait

@@ -47,9 +47,9 @@
 //  * Domain edges: cells beyond a closed edge are skipped (the domain boundary owns them), so a
 //    grain overlapping a wall, an inlet or leaving the domain never crashes; it is reported once
 //    in warnings() (inlet segments are given by the caller).
-// Determinism: per-grain work in parallel (above 128 grains in one update) writes only per-grain
-// buffers; all changes of the shared flags/owner/populations are applied serially in grain
-// order, so any thread count gives the same bits (tests/coupling/test_grain_fill.cpp).
+// Determinism: per-grain work in parallel (MovingGrainsOptions::parallel_grains) writes only
+// per-grain buffers; all changes of the shared flags/owner/populations are applied serially in
+// grain order, so any thread count gives the same bits (tests/coupling/test_grain_fill.cpp).
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -71,6 +71,12 @@ struct MovingGrainsOptions {
   // (Bouzidi fractions then off by at most this much); 0: rebuild every grain every step.
   double relink_tolerance = 1e-3;
   bool refill_nonequilibrium = true;  // false: plain f^eq(rho_bar, u_w) refill
+  // Above this many grains to rebuild or re-fraction in one update the per-grain passes run in
+  // parallel. Below, an OpenMP fork/join is not repaid: the work is ~1-3 us per grain, and on
+  // a loaded machine a join waits for a descheduled thread (paper bed, ~200 grains per update,
+  // 2 threads on the shared 2-core machine: 6.5-7.3 ms per update parallel vs 1.6-2.7 ms
+  // serial, measured side by side). Initialisation and mass motion (> 1024) use the threads.
+  std::size_t parallel_grains = 1024;
   LatticeScale scale;                 // only for SI in the diagnostics
   std::vector<Segment> inlets;        // a grain touching one is reported
 };

@@ -7,8 +7,8 @@
 //    forces must agree to round-off: 1e-13 (double), 1e-5 relative (float).
 //  * Threads: per-grain work writes per-grain buffers and the shared solid map is changed
 //    serially in grain order, so a coupled run (DEM, solid map, links, refill, bookkeeping)
-//    must give the same bits at 1 and 2 threads, with the parallel paths taken (> 128 grains
-//    rebuilt in an update, > 4096 links).
+//    must give the same bits at 1 and 2 threads, with the parallel paths taken (> 64 grains
+//    rebuilt in an update with parallel_grains = 64, > 4096 links).
 #include <catch2/catch.hpp>
 #include <omp.h>
 
@@ -133,6 +133,7 @@ Run coupled_bed(int threads) {
   motion.assign(disks.view(), s, 0.8);
   MovingGrainsOptions opt;
   opt.scale = s;
+  opt.parallel_grains = 64;  // the parallel per-grain passes are the ones under test
   MovingGrains<double> grains(grid_of(lat), opt);
   grains.initialise(lat, motion);
   CoupledStepper<double> stepper(WallScheme::Bouzidi);
@@ -187,7 +188,7 @@ TEST_CASE("coupled moving bed: same bits at 1 and 2 threads", "[coupling][bed]")
   std::printf("moving bed, 192 grains, 60 steps: %zu links, up to %zu grains rebuilt per update\n",
               a.links, a.max_rebuilt);
   CHECK(a.links > 4096);        // the fill's parallel path
-  CHECK(a.max_rebuilt > 128);   // the solid map's parallel path
+  CHECK(a.max_rebuilt > 64);    // the solid map's parallel path (opt.parallel_grains)
   CHECK(a.x == b.x);            // exact equality: bits
   CHECK(a.y == b.y);
   CHECK(a.omega == b.omega);
