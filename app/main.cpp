@@ -68,11 +68,12 @@ int main(int argc, char** argv) {
 
   je::app::BenchOptions bench;
   auto* b = app.add_subcommand("bench", "Measure memory bandwidth, LBM MLUPS, DEM grain-steps/s, coupled-scene cost");
-  b->add_option("--sizes", bench.sizes, "LBM box sizes (default 1000 2000)");
-  b->add_option("--seconds", bench.seconds, "seconds per measurement (default 1.5)");
+  b->add_option("--sizes", bench.sizes, "LBM box sizes (default 1000 2000)")->check(CLI::Range(8, 1000000));
+  b->add_option("--seconds", bench.seconds, "seconds per measurement (default 1.5)")->check(CLI::Range(0.01, 3600.0));
   b->add_option("--json", bench.json, "also write the results as JSON to this file");
   b->add_flag("--quick", bench.quick, "small sizes, short runs (smoke test)");
-  b->add_option("--only", bench.only, "lbm | dem | coupled | all (default all)");
+  b->add_option("--only", bench.only, "lbm | dem | coupled | all (default all)")
+      ->check(CLI::IsMember({"lbm", "dem", "coupled", "all"}));
 
   je::app::BedOptions bed;
   auto* bd = app.add_subcommand("bed", "Build a random polydisperse bed by deposition and write a bed file");

@@ -381,3 +381,12 @@ TEST_CASE("a jet accepted just under the Mach limit runs to the end without the 
   CHECK(run("check " + kScenes + "free_jet_ci.toml --set fluid.lattice_speed=3.58353", &err) == 2);
   CHECK(err.find("above the limit 0.25") != std::string::npos);
 }
+
+TEST_CASE("bench options out of range exit 2 at once (a zero-size box ran forever)", "[integration]") {
+  std::string err;
+  CHECK(run("bench --sizes 0 --only lbm", &err) == 2);
+  CHECK(run("bench --only foo", &err) == 2);
+  CHECK(run("bench --seconds -1", &err) == 2);
+  CHECK(run("sweep " + std::string(JE_SOURCE_DIR) + "/assets/studies/tiny_ci.toml --jobs 0", &err) == 2);
+  CHECK(run("render /nonexistent --every 0", &err) == 2);
+}
