@@ -390,3 +390,25 @@ TEST_CASE("bench options out of range exit 2 at once (a zero-size box ran foreve
   CHECK(run("sweep " + std::string(JE_SOURCE_DIR) + "/assets/studies/tiny_ci.toml --jobs 0", &err) == 2);
   CHECK(run("render /nonexistent --every 0", &err) == 2);
 }
+
+TEST_CASE("when the grains report an instability of the fluid, the diagnosis names the fluid", "[integration]") {
+  // issue 12 case 2 in small: a periodic box driven by a body force of 90 m/s^2 carries a neutral
+  // grain along. The fluid passes the guard's Mach 0.35 at step ~225, between the plan's guard
+  // checks (steps 199 and 399); the coupling guard sees the grain at 0.25 cells/step first (step 299).
+  std::string scene = tmpdir("drag") + ".toml";
+  {
+    std::ofstream f(scene);
+    f << "[scene]\nname = \"drag\"\neffects = [\"fluid\", \"grains\", \"coupling\"]\nduration = 0.1\n"
+         "[domain]\nsize = [0.04, 0.04]\ndx = 1e-3\n"
+         "[fluid]\ndensity = 1000.0\nviscosity = 1e-3\nlattice_speed = 10.0\nbody_force = [90.0, 0.0]\n"
+         "[boundary]\nleft = \"periodic\"\nright = \"periodic\"\nbottom = \"periodic\"\ntop = \"periodic\"\n"
+         "[[grain]]\ncenter = [0.02, 0.02]\nradius = 3e-3\n[grains]\ndensity = 1000.0\n"
+         "[coupling]\nmax_cell_fraction = 0.25\n";
+  }
+  std::string out = tmpdir("drag_run"), err;
+  CHECK(run("run " + scene + " --out " + out + " --quiet", &err) == 3);
+  CHECK(err.find("numerical instability (fluid)") != std::string::npos);
+  CHECK(err.find("reported first as a symptom by the grains: coupling: grain 0") != std::string::npos);
+  CHECK(slurp(out + "/summary.json").find("\"failed_part\": \"fluid\"") != std::string::npos);
+  fs::remove(scene);
+}
