@@ -385,6 +385,9 @@ render::Figure onset_locations_figure(const Study& s, const Axes& a, const CsvTa
       p.series.push_back(ps);
     }
   p.vlines = {0.0};  // jet axis
+  p.dodge_px = 9;    // groups at one grain size side by side (vertically), not on top of each other
+  p.dodge_markers = true;
+  p.dodge_vertical = true;
   double xmax = 0.3;
   for (auto& ps : p.series)
     for (double x : ps.x) xmax = std::max(xmax, std::fabs(x) * 1.1);

@@ -415,24 +415,27 @@ void draw_panel(ImDrawList* dl, const Plot& p, const PanelPlan& P, float screen_
       dashed(dl, {ImVec2(x, a.y), ImVec2(x, a.y + a.h)}, IM_COL32(110, 110, 110, 255), 1.2f);
     }
   int nbars = 0, bar_index = 0, nerr = 0, err_index = 0;
+  auto dodged = [&](const PlotSeries& s) {
+    return s.style != PlotSeries::Bars && (!s.yerr.empty() || (p.dodge_markers && s.style == PlotSeries::Markers));
+  };
   for (const PlotSeries& s : p.series) {
     nbars += s.style == PlotSeries::Bars;
-    nerr += !s.yerr.empty() && s.style != PlotSeries::Bars;
+    nerr += dodged(s);
   }
   for (const PlotSeries& s : p.series) {
     const ImU32 c = col(s.rgb);
     std::vector<ImVec2> pts;
     std::vector<std::size_t> idx;
-    float shift = 0;  // dodge of grouped error bars, px
-    if (!s.yerr.empty() && s.style != PlotSeries::Bars && nerr > 1)
-      shift = (err_index++ - 0.5f * (nerr - 1)) * p.dodge_px;
+    float shift = 0;  // dodge of grouped error bars (or markers), px
+    if (dodged(s) && nerr > 1) shift = (err_index++ - 0.5f * (nerr - 1)) * p.dodge_px;
+    const float sx = p.dodge_vertical ? 0 : shift, sy = p.dodge_vertical ? -shift : 0;
     for (std::size_t k = 0; k < s.x.size(); ++k) {
       if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) continue;
       if (horiz) {
         pts.emplace_back(g.to_px_x(s.y[k]), g.to_px_y(ncat - 1 - s.x[k]));
       } else {
         if ((g.logx && s.x[k] <= 0) || (g.logy && s.y[k] <= 0)) continue;
-        pts.emplace_back(g.to_px_x(s.x[k]) + shift, g.to_px_y(s.y[k]));
+        pts.emplace_back(g.to_px_x(s.x[k]) + sx, g.to_px_y(s.y[k]) + sy);
       }
       idx.push_back(k);
     }
@@ -464,7 +467,7 @@ void draw_panel(ImDrawList* dl, const Plot& p, const PanelPlan& P, float screen_
       for (std::size_t k = 0; k < idx.size(); ++k) {
         const double e = std::abs(s.yerr[idx[k]]), y = s.y[idx[k]];
         if (!std::isfinite(e) || e == 0) continue;
-        const float ya = g.to_px_y(g.logy && y - e <= 0 ? g.y0 : y - e), yb = g.to_px_y(y + e);
+        const float ya = g.to_px_y(g.logy && y - e <= 0 ? g.y0 : y - e) + sy, yb = g.to_px_y(y + e) + sy;
         const float x = pts[k].x;
         dl->AddLine(ImVec2(x, ya), ImVec2(x, yb), c, 1.5f);
         dl->AddLine(ImVec2(x - 4, ya), ImVec2(x + 4, ya), c, 1.5f);

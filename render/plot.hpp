@@ -44,6 +44,8 @@ struct Plot {
   // Grouped error bars: series with yerr are shifted sideways by (k - (n-1)/2) * dodge_px so
   // markers and bars at the same x do not hide each other (k: index among those series).
   float dodge_px = 0;
+  bool dodge_markers = false;   // dodge every Markers series too (scatter of groups at equal values)
+  bool dodge_vertical = false;  // dodge along y (groups sharing a y value, e.g. one grain size)
 };
 
 struct Figure {

@@ -110,6 +110,11 @@ TEST_CASE("study figures: titles and labels from the metric in words, dodged gro
   CHECK(cv.dodge_px > 0);
   REQUIRE(cv.series.size() == 2);
   CHECK(cv.series[0].name == "kinematic viscosity 4e-5 m\u00b2/s");
+  // the scatter of first-mover positions dodges groups sharing a grain size (vertically)
+  const auto& ol = figs[1].second.panels[0];
+  CHECK(ol.dodge_markers);
+  CHECK(ol.dodge_vertical);
+  CHECK(ol.dodge_px > 0);
   // another metric gets its own title, not the paper's Fig. 11 one
   s.metric = "onset.time_s";
   const auto other = app::study_figures(s, t, app::aggregate(s, t));
