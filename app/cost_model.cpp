@@ -157,7 +157,7 @@ CostCoefficients default_coefficients(int threads) {
   c.c_bed_grain = 5.8e-3;
   c.c_field = 1.0e-8;
   c.c_pixel = 3.5e-8;
-  c.t_setup = 0.05;
+  c.t_setup = 0.25;  // process start, lattice allocation, summary and end-of-run plots (free_jet_ci: 0.27 s)
   if (threads != 2) {  // nearest measured count scaled by the thread ratio (rough)
     const double f = 2.0 / std::max(1, threads);
     for (auto& [k, v] : c.c_cell) v *= f;
