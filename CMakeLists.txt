@@ -148,6 +148,6 @@ if(JE_BUILD_TESTS)
     COMMAND ${CMAKE_COMMAND} -DCXX_ID=${CMAKE_CXX_COMPILER_ID} -DBUILD_DIR=${CMAKE_BINARY_DIR}
       -DSRC=${CMAKE_SOURCE_DIR}/sim/lbm/collision.cpp -P ${CMAKE_SOURCE_DIR}/tests/lbm/check_vf.cmake
     WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
-  set_tests_properties(lbm_vectorisation_factor PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP: "
+  set_tests_properties(lbm_vectorisation_factor PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP: " LABELS fast
     TIMEOUT 600)
 endif()
