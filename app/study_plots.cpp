@@ -369,7 +369,7 @@ render::Figure onset_locations_figure(const Study& s, const Axes& a, const CsvTa
   if (!a.categories.empty()) p.ylabel += " (category index)";
   // Shear-stress maxima of impinging jets as approximate references: the paper's Fig. 10 uses
   // Rajaratnam 1976 and Weidner et al. 2012, whose exact values we could not confirm
-  // (shared/reference/validation.md §5). Drawn: round turbulent jets, r ~ 0.14 H (Beltaos &
+  // (docs/references.md §5). Drawn: round turbulent jets, r ~ 0.14 H (Beltaos &
   // Rajaratnam 1974), and plane jets, x ~ 0.1-0.2 H (upper end 0.2 H).
   struct Ref { double x; const char* name; std::uint32_t rgb; };
   const Ref refs[] = {{0.14, "wall shear peak, round jets: |x|/H = 0.14 (Beltaos & Rajaratnam 1974; approx.)", 0x555555},

@@ -1,7 +1,7 @@
 #pragma once
 // Context: the process's one off-screen OpenGL context (OSMesa, core profile 3.3 -> Mesa
 // llvmpipe GL 4.5 core) and its one Dear ImGui context (ImGui is process-global).
-// No display, X server or GPU is needed (shared/reference/rendering.md).
+// No display, X server or GPU is needed (docs/rendering.md).
 //
 // Use: begin_frame(w, h, bg) -> GL drawing and ImGui draw-list calls -> end_frame().
 // Coordinates everywhere in render/ are pixels with the origin at the top-left, y down

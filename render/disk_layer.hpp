@@ -1,7 +1,7 @@
 #pragma once
 // DiskLayer: anti-aliased filled disks and rings as instanced quads with a signed-distance
 // fragment shader, one draw call for all disks. 2000 disks cost ~2 ms on llvmpipe versus
-// 10-17 ms for line loops and ~50 ms for ImGui circles (shared/reference/rendering.md).
+// 10-17 ms for line loops and ~50 ms for ImGui circles (docs/rendering.md).
 // Instances are drawn in order (later on top); premultiplied-alpha blending.
 #include <memory>
 #include <span>

@@ -1,7 +1,7 @@
 #pragma once
 // PNG files through libpng. Writing uses zlib level 1 and PNG_FILTER_NONE by default:
 // 4x faster than libpng's default (level 6, adaptive filters) for ~2x the size of a
-// rendered frame (shared/reference/rendering.md: 17 ms vs 72 ms at 1024x768).
+// rendered frame (docs/rendering.md: 17 ms vs 72 ms at 1024x768).
 #include <string>
 
 #include "render/image.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 // PngQueue: encodes frames on background threads so the simulation (or the next render)
 // runs while zlib compresses. PNG is ~half of a 1024x768 frame's cost (about 12 of 25 ms,
-// shared/reference/rendering.md), so one encoder thread roughly doubles the frame rate of
+// docs/rendering.md), so one encoder thread roughly doubles the frame rate of
 // a render-bound loop. push() takes the image by value (2.4 MB move, no copy) and blocks
 // when `max_pending` frames wait, bounding memory to max_pending * 3 B/pixel.
 // Files appear atomically (write_png's tmp + rename); order of completion is not fixed,

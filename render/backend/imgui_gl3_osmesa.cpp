@@ -1,6 +1,6 @@
 // Dear ImGui's OpenGL3 backend compiled against OSMesa's GL entry points (no loader).
 // Debian's prebuilt backend dlopens glvnd libGL and cannot reach an OSMesa context
-// (see shared/reference/rendering.md). Source comes from libimgui-dev; nothing is copied here.
+// (docs/rendering.md). Source comes from libimgui-dev; nothing is copied here.
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/gl.h>
 #include <GL/glext.h>

@@ -4,7 +4,7 @@
 // in [D_min, D_max], Table 1: D_mean 3 mm, polydispersity 1.5, radii capped at 0.5025 D_mean so
 // capped neighbours overlap by delta/R <= 1 %); box aspect ~3:1 like the paper bed, side and
 // bottom walls, gravity on, Table 1 contact law (shear + rolling friction), 2000 settling steps.
-// Target (anchors.md machine): >= 5e6 grain-steps/s with 2 threads at 10,000 grains.
+// Target (the 2-core development machine): >= 5e6 grain-steps/s with 2 threads at 10,000 grains.
 #include <cstddef>
 #include <cstdint>
 

@@ -33,7 +33,7 @@
 // CREEP OF THE VISCOUS LAW: a loaded contact below the Coulomb limit slides at v_t = F_t dt/m_t
 // (capped branch). Deep in a bed F_t ~ 0.5 N/m, m_t ~ 3e-3 kg/m, dt ~ 1.5e-5 s -> ~3e-3 m/s:
 // a deposited bed keeps flowing slowly. ShearSpringViscousCoulomb adds a tangential spring kt
-// in parallel (Cundall & Strack 1979; validation.md §6): the elastic tangential displacement xi
+// in parallel (Cundall & Strack 1979; docs/references.md §6): the elastic tangential displacement xi
 // (history, one double per contact) holds the static load, so the contact sticks
 // (v_t -> 0) below mu F_n; the capped viscous term still damps; at the Coulomb limit the
 // spring is reset to xi = -(F_t + c v_t)/kt (slip). With c = m_t/dt the spring is over-damped:

@@ -2,7 +2,7 @@
 // [SECTION] ContactParams: the material constants of the paper's contact law (Section 2.2,
 // Table 1), SI per unit depth, plus the restitution <-> damping-ratio conversions.
 //
-// NORMAL-FORCE CONVENTION (validation.md §6; Schwager & Poeschel 2007, cond-mat/0701278):
+// NORMAL-FORCE CONVENTION (docs/references.md §6; Schwager & Poeschel 2007, cond-mat/0701278):
 // the Kelvin-Voigt force F_n = kn delta + eta_n delta' is CLAMPED at F_n >= 0 (no attraction).
 // The contact therefore ends when F_n reaches 0, slightly before delta returns to 0, and the
 // restitution is NOT the textbook exp(-pi zeta / sqrt(1 - zeta^2)) but, with beta = zeta w0,
@@ -21,7 +21,7 @@ struct ContactParams {
                                 // so e is the same for every pair whatever its m*
   double ks = 1.1e5;            // shear viscous regularisation, N s/m per m (Table 1 "k_s")
   // Tangential spring (Cundall & Strack 1979), N/m per m; 0 = the paper's purely viscous law.
-  // > 0 adds true static friction (no creep; see contact_law.hpp), validation.md §6 suggests
+  // > 0 adds true static friction (no creep; see contact_law.hpp), docs/references.md §6 suggests
   // kt = kn/3 for disks. Costs one double of contact history per pair and per wall contact.
   double kt = 0;
   double mu = 0.3;              // Coulomb friction coefficient (Table 1)

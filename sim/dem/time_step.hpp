@@ -1,5 +1,5 @@
 #pragma once
-// [SECTION] DEM time-step helpers (validation.md §6, §7).
+// [SECTION] DEM time-step helpers (docs/references.md §6, §7).
 //   omega0 = sqrt(kn/m*), t_c = pi/(omega0 sqrt(1 - zeta^2)) (textbook Kelvin-Voigt contact
 //   duration; for zeta >= 1 we return the undamped pi/omega0, the time scale that still
 //   matters), explicit stability bound dt < 2/omega0, recommended dt = t_c/50: 50 steps per

@@ -6,7 +6,7 @@ namespace je::lbm {
 
 // Stagger the 18 arrays' start addresses: array k starts 64*(2k+1) bytes past a 4 KiB
 // boundary (mod 4 KiB), the second copy a further 2 KiB. Page-aligned arrays lose 20-25 %
-// to 4K aliasing and L1 set conflicts on the development machine (shared/reference/anchors.md §4).
+// to 4K aliasing and L1 set conflicts on the development machine (docs/benchmarks.md).
 template <class T>
 Lattice<T>::Lattice(int nx, int ny) : nx_(nx), ny_(ny) {
   const std::size_t n = cells_with_halo();

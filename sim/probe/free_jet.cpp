@@ -11,7 +11,7 @@ namespace je::probe {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-// arccosh(sqrt 2): sech^2(xi) = 1/2 (validation.md §5).
+// arccosh(sqrt 2): sech^2(xi) = 1/2 (docs/references.md §5).
 constexpr double kXiHalf = 0.881373587019543;
 
 double sech2(double z) {

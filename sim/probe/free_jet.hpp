@@ -1,5 +1,5 @@
 #pragma once
-// [SECTION] free jet probe and analysis: paper Section 3.1, Figures 3-5; validation.md §5.
+// [SECTION] free jet probe and analysis: paper Section 3.1, Figures 3-5; docs/references.md §5.
 //
 // Physics. A laminar plane jet far from the nozzle is self-similar (Bickley 1937):
 //   u = u_m sech^2(xi),  u_m = (3K^2/(32 nu x))^{1/3},  b_1/2 = 3.203 (nu^2 x^2/K)^{1/3},
@@ -10,7 +10,7 @@
 //   eq. (4) 3D round jet:        u_m = U_j (3/32) Re_j        ((h+lambda)/b)^{-1}
 //   eq. (5) half-width:          b_u = 3.20 Re_j^{-2/3} b^{1/3} x^{2/3}   (b_u/h form, x = h)
 // with Re_j = U_j b / nu. U_j is the MEAN exit velocity: eq. (2) is Bickley with
-// K = (6/5) U_j^2 b, the flux of a Poiseuille exit of mean U_j (validation.md §5, checked),
+// K = (6/5) U_j^2 b, the flux of a Poiseuille exit of mean U_j (docs/references.md §5, checked),
 // and the paper's inlet is Poiseuille with peak u_peak, so U_j = (2/3) u_peak. The same U_j is
 // used for eqs. (3)-(5), as in the paper's Fig. 3 (one jet, three reference curves).
 // Eq. (5) is evaluated at x = h + lambda (fitted), consistent with the other curves.

@@ -1,11 +1,11 @@
 #pragma once
 // [SECTION] Shields-number helpers: Soulsby & Whitehouse 1997 critical Shields curve
-// (validation.md §8; https://cirpwiki.info/wiki/CMS-Flow:Incipient_Motion):
+// (docs/references.md §8; https://cirpwiki.info/wiki/CMS-Flow:Incipient_Motion):
 //   D* = d [(s - 1) g / nu^2]^{1/3},  s = rho_s / rho
 //   theta_cr = 0.3 / (1 + 1.2 D*) + 0.055 [1 - exp(-0.02 D*)]
 //   tau_cr = theta_cr (rho_s - rho) g d,   u*_c = sqrt(tau_cr / rho)
 // A 3D, turbulent, natural-sediment fit: for 2D laminar DEM-LBM use it as an order of
-// magnitude (validation.md §8). theta = tau / ((rho_s - rho) g d) puts a measured bed shear
+// magnitude (docs/references.md §8). theta = tau / ((rho_s - rho) g d) puts a measured bed shear
 // on the same scale. Header-only, constexpr-free (cbrt/exp), a few flops.
 #include <cmath>
 
@@ -13,7 +13,7 @@
 
 namespace je::probe {
 
-inline constexpr double kGravity = 9.81;  // m/s^2, as in the validation.md §8 table
+inline constexpr double kGravity = 9.81;  // m/s^2, as in the docs/references.md §8 table
 
 inline double dimensionless_grain_size(double d, double rho_s, double rho, double nu,
                                        double g = kGravity) {

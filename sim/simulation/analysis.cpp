@@ -240,7 +240,7 @@ void Analysis::free_jet(const FluidFields& f, io::Json& out) {
   double h0 = s_.analysis.fit_from > 0 ? s_.analysis.fit_from : 4 * in.width;
   double h1 = s_.analysis.fit_to > 0 ? s_.analysis.fit_to : 0.75 * s_.ly;
   auto a = probe::analyse_free_jet(smp, in.velocity, in.width, s_.fluid.viscosity, h0, h1);
-  out["reference"] = "Bickley 1937 plane jet; paper eqs. (2)-(5); validation.md section 5";
+  out["reference"] = "Bickley 1937 plane jet; paper eqs. (2)-(5); docs/references.md section 5";
   out["fit_range_m"] = std::vector<double>{h0, h1};
   out["exponent"] = a.exponent;
   out["exponent_se"] = a.exponent_se;

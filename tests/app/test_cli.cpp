@@ -106,7 +106,7 @@ TEST_CASE("an existing output folder is refused without --force and kept", "[int
 }
 
 TEST_CASE("reduced free jet: decay exponent within 10 % of -1/3 (Bickley 1937)", "[validation]") {
-  // Reference: laminar plane jet, u_m ~ (h + lambda)^(-1/3) (validation.md section 5; paper eqs. 2-5).
+  // Reference: laminar plane jet, u_m ~ (h + lambda)^(-1/3) (docs/references.md section 5; paper eqs. 2-5).
   // Tolerance 10 % on the exponent (issue #3), collapse residual below 0.1 of u_m on the sech^2 law.
   std::string out = tmpdir("free_jet");
   REQUIRE(run("run " + kScenes + "free_jet_ci.toml --out " + out + " --quiet") == 0);

@@ -26,7 +26,7 @@ inline void fluid_momentum(const lbm::Lattice<T>& lat, double& px, double& py) {
 }
 
 // Faxen 1946 / Happel & Brenner: drag on a disk of radius a on the centreline between two
-// walls at distance L each, F/(mu U) (validation.md §4).
+// walls at distance L each, F/(mu U) (docs/references.md §4).
 inline double faxen_drag_coefficient(double a_over_l) {
   const double k = a_over_l, k2 = k * k;
   return 4 * 3.14159265358979323846 /

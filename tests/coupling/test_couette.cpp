@@ -1,5 +1,5 @@
 // Couette flow between off-lattice walls with Bouzidi interpolated bounce-back.
-// Reference: Bouzidi, Firdaouss & Lallemand 2001 (Phys. Fluids 13:3452); validation.md §4:
+// Reference: Bouzidi, Firdaouss & Lallemand 2001 (Phys. Fluids 13:3452); docs/references.md §4:
 // linear IBB with the moving-wall term reproduces the linear Couette profile exactly for any
 // wall fraction q, so the tolerance is round-off: |u - u_exact| < 1e-10 U... we use 1e-11 U.
 // The momentum exchange on the moving wall must equal the viscous shear

@@ -1,5 +1,5 @@
 // Drag on a fixed cylinder in a channel: Schaefer & Turek 1996, case 2D-1 (Re 20,
-// c_D = 5.57953523384 high-accuracy value; validation.md §4). Channel 2.2 x 0.41, D = 0.1 at
+// c_D = 5.57953523384 high-accuracy value; docs/references.md §4). Channel 2.2 x 0.41, D = 0.1 at
 // (0.2, 0.2), parabolic inflow U_max = 1.5 U_mean, outflow. Run at D = 10 and D = 20 cells
 // with Bouzidi and simple bounce-back; TRT Lambda = 3/16 (wall position independent of tau).
 // Tolerances: Bouzidi within 3 % at D = 10 and 1.5 % at D = 20 (measured +0.5 % and 0.0 %;

@@ -1,6 +1,6 @@
 // A disk translated at constant speed between two walls at low Re (moving Bouzidi links,
 // Wen 2014 momentum exchange, refill and Aidun bookkeeping), compared with the Faxen 1946 /
-// Happel & Brenner drag F/(mu U) (validation.md §4: F/(mu U) = 29.16 at a/L = 0.3; ~1-3 %
+// Happel & Brenner drag F/(mu U) (docs/references.md §4: F/(mu U) = 29.16 at a/L = 0.3; ~1-3 %
 // expected at a >= 8 cells). Here a = 8 cells, L = 27 cells (a/L = 0.296), Re = 2aU/nu = 0.096,
 // closed box 10 L long (far field at rest, as in Faxen's problem).
 // Tolerances: |F/F_Faxen - 1| < 3 % in both frames; Galilean check: the disk at rest in a

@@ -3,7 +3,7 @@
 // References / tolerances:
 //  * terminal velocity: a plateau, |v(last 1000 steps) / v(previous 1000) - 1| < 2 %, and its
 //    value within 15 % of the quasi-steady Faxen drag balance (rho_s - rho_f) pi R^2 g =
-//    K(r_h / L) mu v (validation.md §4; the box is finite in height, so only a band).
+//    K(r_h / L) mu v (docs/references.md §4; the box is finite in height, so only a band).
 //  * momentum: the fluid carries no gravity, so d(P_fluid + m v)/dt = (m - rho_f V) g - F_walls,
 //    F_walls the momentum exchange on the (off-lattice, Bouzidi) box walls. The residual of this
 //    balance over the run is < 2 % of the gravity-buoyancy impulse.

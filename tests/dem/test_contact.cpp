@@ -32,7 +32,7 @@ struct ThreadGuard {
 }  // namespace
 
 TEST_CASE("clamped Kelvin-Voigt relations are consistent", "[unit]") {
-  // zeta = 0: elastic; e(zeta) inverts; textbook form at e = 0.1/0.5/0.9 (validation.md §6:
+  // zeta = 0: elastic; e(zeta) inverts; textbook form at e = 0.1/0.5/0.9 (docs/references.md §6:
   // zeta = 0.591/0.2155/0.0335, to the printed digits).
   CHECK(restitution_for_damping_ratio(0.0) == Approx(1.0).epsilon(1e-15));
   CHECK(contact_time_factor(0.0) == Approx(1.0).epsilon(1e-15));

@@ -87,7 +87,7 @@ TEST_CASE("Force-driven Poiseuille: BGK second order, TRT 3/16 and magic MRT exa
 
 TEST_CASE("Couette flow with a moving wall is exact to round-off", "[validation]") {
   // Reference: half-way bounce-back with the wall term -6 w_i rho0 c_i.u_w reproduces the
-  // linear Couette profile u = U (y + 1/2)/N exactly (validation.md §4). BGK and TRT, tau 0.8.
+  // linear Couette profile u = U (y + 1/2)/N exactly (docs/references.md §4). BGK and TRT, tau 0.8.
   // Tolerance: 1e-11 relative to U after 10 N^2/nu steps from the exact profile. (MRT with the
   // LL rates s_e, s_eps != s_nu: 1.3e-6, an O(Ma^2) effect of the |j|^2 energy equilibrium.)
   for (Collision m : {Collision::Bgk, Collision::Trt}) {

@@ -16,7 +16,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Taylor-Green vortex (validation.md §4): u = -U cos kx sin ky, v = U sin kx cos ky,
+// Taylor-Green vortex (docs/references.md §4): u = -U cos kx sin ky, v = U sin kx cos ky,
 // p = -(U^2/4)(cos 2kx + cos 2ky), rho = 1 + 3 p.
 template <class T>
 void init_taylor_green(Lattice<T>& lat, double U) {
@@ -69,7 +69,7 @@ double max_abs_diff(const Lattice<T>& a, const Lattice<T>& b) {
 
 TEST_CASE("MRT with every rate 1/tau equals BGK to round-off", "[validation]") {
   // Lallemand & Luo 2000: with S = (1/tau) I the MRT collision is BGK (M f^eq of the
-  // second-order equilibrium equals the LL moment equilibria, validation.md §1). Guo forcing
+  // second-order equilibrium equals the LL moment equilibria, docs/references.md §1). Guo forcing
   // likewise ((I - S/2) m_F = (1 - 1/(2 tau)) M F_i). Tolerance: 1e-13 absolute on f ~ 0.1
   // after 300 steps (round-off only; any wrong matrix entry gives > 1e-5).
   for (double fx : {0.0, 1e-5}) {
@@ -105,7 +105,7 @@ TEST_CASE("MRT with every rate 1/tau equals BGK to round-off", "[validation]") {
 }
 
 TEST_CASE("Taylor-Green 64^2: measured viscosity within 0.1 % for BGK, TRT, MRT", "[validation]") {
-  // Reference: Taylor-Green decay E ~ exp(-4 nu k^2 t) (validation.md §4), nu = (tau - 1/2)/3.
+  // Reference: Taylor-Green decay E ~ exp(-4 nu k^2 t) (docs/references.md §4), nu = (tau - 1/2)/3.
   // Tolerance |nu_eff/nu - 1| < 1e-3 at N = 64, U = 0.01 (Ma 0.017).
   for (Collision m : {Collision::Bgk, Collision::Trt, Collision::Mrt}) {
     CollisionParams p;

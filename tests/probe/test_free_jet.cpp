@@ -1,4 +1,4 @@
-// Free-jet probe and analysis against the Bickley plane jet (validation.md §5) and the
+// Free-jet probe and analysis against the Bickley plane jet (docs/references.md §5) and the
 // paper's eqs. (2)-(5) (Cuellar et al., Section 3.1).
 #include <catch2/catch.hpp>
 
@@ -53,7 +53,7 @@ TEST_CASE("paper eqs. (2)-(5) and the Bickley laws match hand values", "[unit]")
   // x = h + lambda = 0.054 m, x/b = 10.8:
   //  eq.(2) 0.4*0.3*200^(1/3)/10.8^(1/3) = 0.317480; eq.(3) 0.4*0.454*40^(1/3)/10.8^(1/3)
   //  = 0.280971; eq.(4) 0.4*(3/32)*40/10.8 = 0.138889; eq.(5) 3.2*0.054*40^(-2/3)/10.8^(1/3)
-  //  = 6.68389e-3 m. Bickley with K = (6/5)U_j^2 b equals eq. (2) (validation.md §5) and
+  //  = 6.68389e-3 m. Bickley with K = (6/5)U_j^2 b equals eq. (2) (docs/references.md §5) and
   //  b_1/2 = 3.203 (nu^2 x^2/K)^(1/3) = 6.2957e-3 m. Tolerance 1e-5 relative (the 3.203
   //  constant is rounded, so 2e-4 there).
   const double Re = 40, x = 0.054;
@@ -77,7 +77,7 @@ TEST_CASE("profile half-width interpolates the u_m/2 crossing on both sides", "[
 }
 
 TEST_CASE("free-jet analysis recovers a synthetic Bickley jet", "[validation]") {
-  // Reference: Bickley 1937 plane jet (validation.md §5) with K = 9.6e-4 m^3/s^2,
+  // Reference: Bickley 1937 plane jet (docs/references.md §5) with K = 9.6e-4 m^3/s^2,
   // nu = 5e-5 m^2/s, lambda = 4 mm, sampled on the paper's lattice (dx = 0.23 mm).
   // Tolerances: exponent -1/3 within 1 %; lambda (both estimates) within 3 cells;
   // K (profiles and decay slope) within 1 %; nu from the slope within 2 %;

@@ -1,4 +1,4 @@
-// Shields helpers against the Soulsby & Whitehouse 1997 table of validation.md §8.
+// Shields helpers against the Soulsby & Whitehouse 1997 table of docs/references.md §8.
 #include <catch2/catch.hpp>
 
 #include "sim/probe/shields.hpp"
@@ -6,7 +6,7 @@
 using namespace je::probe;
 
 TEST_CASE("Soulsby-Whitehouse critical Shields numbers for glass beads in water", "[validation]") {
-  // Reference: validation.md §8 table (glass beads s = 2.5, water rho = 1000, nu = 1e-6,
+  // Reference: docs/references.md §8 table (glass beads s = 2.5, water rho = 1000, nu = 1e-6,
   // g = 9.81), values given to 2-3 significant digits: tolerance = half a unit of the last
   // printed digit (rounding).
   struct Row { double d, d_star, theta, tau, u_star_cm; };

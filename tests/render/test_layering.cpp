@@ -1,4 +1,4 @@
-// Architecture rule (shared/design/architecture.md, guideline 12): render/ reads only
+// Architecture rule (docs/architecture.md): render/ reads only
 // sim/view.hpp; sim/ includes no GL, ImGui or libpng header. Checked on the sources.
 #include <catch2/catch.hpp>
 
