@@ -28,7 +28,13 @@ struct RenderOptions {
   int every = 1;
 };
 int render_main(const RenderOptions& o);
-int movie_main(const std::string& rundir, const std::string& field);
+struct MovieOptions {
+  std::string rundir;
+  std::string field = "speed";
+  int fps = 20;     // frames per second of the MP4
+  std::string out;  // the MP4 to write; empty: RUNDIR/<field>.mp4
+};
+int movie_main(const MovieOptions& o);
 
 // `jeterosion tradeoff [SCENE]` (app/tradeoff.cpp; bookkeeping in app/tradeoff_ladder.hpp).
 struct TradeoffOptions {

@@ -16,7 +16,8 @@
 
 static const char* kExitCodes =
     "Exit codes: 0 done; 1 internal error; 2 bad input or refused by preflight (nothing written); "
-    "3 numerical instability (diagnosis printed and in summary.json); 130 interrupted (Ctrl-C, outputs written).";
+    "3 numerical instability (diagnosis printed and in summary.json); 4 run finished but --movie failed "
+    "(outputs written); 130 interrupted (Ctrl-C, outputs written).";
 
 // --threads: 1 .. 4 x the hardware threads (at least 64): more only oversubscribes the cores, and
 // OpenMP cannot create an unbounded team (100000 threads crashed the runtime).
@@ -90,10 +91,12 @@ int main(int argc, char** argv) {
   rd->add_option("--every", ren.every, "render every n-th snapshot (default 1)")->check(CLI::Range(1, 1000000));
   rd->add_option("--out", ren.out, "output folder for frames (default RUNDIR/frames)");
 
-  std::string movie_dir, movie_field = "speed";
+  je::app::MovieOptions mov;
   auto* mv = app.add_subcommand("movie", "Assemble a run's frames into an MP4 (needs ffmpeg)");
-  mv->add_option("rundir", movie_dir, "run folder")->required();
-  mv->add_option("--field", movie_field, "field (default speed)");
+  mv->add_option("rundir", mov.rundir, "run folder")->required();
+  mv->add_option("--field", mov.field, "field (default speed)");
+  mv->add_option("--fps", mov.fps, "frames per second of the movie (default 20)")->check(CLI::Range(1, 240));
+  mv->add_option("--out", mov.out, "the MP4 file to write (default RUNDIR/<field>.mp4)");
 
   je::app::SweepOptions sw;
   auto* s = app.add_subcommand("sweep", "Run a parametric study (local processes or MPI ranks)");
@@ -133,7 +136,7 @@ int main(int argc, char** argv) {
     if (*b) return je::app::bench_main(bench);
     if (*bd) return je::app::bed_main(bed);
     if (*rd) return je::app::render_main(ren);
-    if (*mv) return je::app::movie_main(movie_dir, movie_field);
+    if (*mv) return je::app::movie_main(mov);
     if (*s) {
       if (sw.exe.empty()) sw.exe = "/proc/self/exe";
       return je::app::sweep_main(sw);

@@ -5,13 +5,17 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <cstdlib>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <optional>
 
 #include "app/cost_model.hpp"
@@ -155,16 +159,27 @@ struct Progress {
     last = now;
     double frac = std::min(1.0, s.time() / s.spec().duration);
     double sps = el > 0 ? s.steps() / el : 0, mlups = sps * double(s.cells()) * 1e-6;
-    double eta = frac > 0 ? el * (1 - frac) / frac : 0;
+    // An ETA from the first steps is noise (start-up, first frame, cache warm-up): shown from
+    // kEtaFrom of the run on, "--" before.
+    char eta[32] = "--";
+    if (frac >= kEtaFrom) std::snprintf(eta, sizeof eta, "%.0f s", el * (1 - frac) / frac);
     if (tty) {
       int w = 30, k = int(frac * w);
-      std::fprintf(stderr, "\r  [%.*s%*s] %5.1f%%  t = %.4g s  %.0f steps/s  %.1f MLUPS  ETA %.0f s   ", k,
+      std::fprintf(stderr, "\r  [%.*s%*s] %5.1f%%  t = %.4g s  %.0f steps/s  %.1f MLUPS  ETA %s   ", k,
                    "##############################", w - k, "", 100 * frac, s.time(), sps, mlups, eta);
       if (final) std::fprintf(stderr, "\n");
     } else {
-      std::fprintf(stderr, "  t = %.4g / %.4g s (%.1f%%), step %llu, %.0f steps/s, %.1f MLUPS, ETA %.0f s\n", s.time(),
+      std::fprintf(stderr, "  t = %.4g / %.4g s (%.1f%%), step %llu, %.0f steps/s, %.1f MLUPS, ETA %s\n", s.time(),
                    s.spec().duration, 100 * frac, (unsigned long long)s.steps(), sps, mlups, eta);
     }
+  }
+  static constexpr double kEtaFrom = 0.03;
+  // The bar's last word: why it ends where it ends (a run stopped at onset ends at 45 %, say).
+  void stopped(const sim::Simulation& s, const std::string& why) const {
+    if (quiet) return;
+    const bool early = s.time() < s.spec().duration - 0.5 * s.dt();
+    std::fprintf(stderr, "  %s at t = %.6g s (%.1f %% of scene.duration = %.6g s): %s\n", early ? "stopped" : "ended", s.time(),
+                 100 * std::min(1.0, s.time() / s.spec().duration), s.spec().duration, why.c_str());
   }
 };
 
@@ -327,16 +342,188 @@ io::Json plan_json(const sim::StepPlan& plan, double wall) {
 }
 
 void print_plan(const sim::Simulation& sim) {
-  std::fprintf(stderr, "step plan (effects: %s; DEM sub-cycles per LBM step: %d)\n", sim.spec().effects.joined().c_str(),
-               sim.plan().subcycles());
-  for (auto& st : sim.plan().stages()) std::fprintf(stderr, "  %s%s\n", st.name.c_str(), st.repeat_block ? "  (x n_sub)" : "");
+  std::printf("step plan (effects: %s; DEM sub-cycles per LBM step: %d)\n", sim.spec().effects.joined().c_str(),
+              sim.plan().subcycles());
+  for (auto& st : sim.plan().stages()) std::printf("  %s%s\n", st.name.c_str(), st.repeat_block ? "  (x n_sub)" : "");
 }
 
 void print_breakdown(const sim::Simulation& sim, double frames_s, double wall) {
-  std::fprintf(stderr, "time per stage (wall %.2f s)\n", wall);
+  std::printf("time per stage (wall %.2f s)\n", wall);
   for (auto& st : sim.plan().stages())
-    std::fprintf(stderr, "  %-24s %9.3f s  %5.1f %%\n", st.name.c_str(), st.seconds, wall > 0 ? 100 * st.seconds / wall : 0);
-  std::fprintf(stderr, "  %-24s %9.3f s  %5.1f %%\n", "output.frames", frames_s, wall > 0 ? 100 * frames_s / wall : 0);
+    std::printf("  %-24s %9.3f s  %5.1f %%\n", st.name.c_str(), st.seconds, wall > 0 ? 100 * st.seconds / wall : 0);
+  std::printf("  %-24s %9.3f s  %5.1f %%\n", "output.frames", frames_s, wall > 0 ? 100 * frames_s / wall : 0);
+}
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] Results block: the scene kind's key results, read from the run's own results
+// (Simulation::results(): its flat scalars, and for the few values that have no scalar, the
+// number after the key in its JSON text).
+// ---------------------------------------------------------------------------------------
+double scalar(const sim::Simulation& sim, const std::string& key, double fallback = NAN) {
+  for (auto& [k, v] : sim.scalars())
+    if (k == key) return v;
+  return fallback;
+}
+
+// The number after "key": in `text` from position `from` on (our own Json::dump format); NaN if
+// absent. `pos` (optional) receives the position after the number.
+double json_number(const std::string& text, const std::string& key, std::size_t from = 0, std::size_t* pos = nullptr) {
+  const std::string k = "\"" + key + "\": ";
+  const auto i = text.find(k, from);
+  if (i == std::string::npos) return NAN;
+  const char* b = text.c_str() + i + k.size();
+  char* e = nullptr;
+  const double v = std::strtod(b, &e);
+  if (e == b) return NAN;
+  if (pos) *pos = std::size_t(e - text.c_str());
+  return v;
+}
+
+struct Mover {
+  double id, t, x_over_H, u;
+};
+// the first movers of results()["onset"]["first_movers"], in onset order
+std::vector<Mover> first_movers(const std::string& text) {
+  std::vector<Mover> v;
+  auto a = text.find("\"first_movers\": [");
+  if (a == std::string::npos) return v;
+  const auto end = text.find(']', a);
+  std::size_t p = a;
+  while (true) {
+    std::size_t q = 0;
+    Mover m{};
+    m.id = json_number(text, "id", p, &q);
+    if (std::isnan(m.id) || q > end) break;
+    m.t = json_number(text, "time_s", q);
+    m.x_over_H = json_number(text, "x_over_H", q);
+    m.u = json_number(text, "inlet_velocity_m_per_s", q, &p);
+    if (std::isnan(m.u) || p > end) break;
+    v.push_back(m);
+  }
+  return v;
+}
+
+std::string mover_line(const Mover& m) {
+  char b[200];
+  std::snprintf(b, sizeof b, "grain %.0f at t = %.4f s, x/H = %+.2f, inlet velocity U = %.3f m/s", m.id, m.t,
+                m.x_over_H, m.u);
+  return b;
+}
+
+void print_results(const sim::Simulation& sim, const std::string& text, const std::string& stop_reason) {
+  const auto& s = sim.spec();
+  std::printf("results (t = %.6g s)\n", sim.time());
+  bool any = false;
+  if (text.find("\"onset\": {") != std::string::npos) {
+    any = true;
+    const auto mv = first_movers(text);
+    if (mv.empty())
+      std::printf("  onset: no grain moved (threshold %.3g of its diameter; %.0f candidates)\n", s.onset.threshold,
+                  scalar(sim, "onset.candidate_count", 0));
+    for (std::size_t k = 0; k < mv.size() && k < 3; ++k)
+      std::printf("  %s mover: %s\n", k == 0 ? "first " : k == 1 ? "second" : "third ", mover_line(mv[k]).c_str());
+    const double rp = scalar(sim, "onset.runner_up_progress");
+    if (!mv.empty() && std::isfinite(rp))
+      std::printf("  runner-up at the first mover's detection: grain %.0f at %.0f %% of the threshold\n",
+                  scalar(sim, "onset.runner_up_id"), 100 * rp);
+    const double tm = scalar(sim, "onset.time_margin_s");
+    if (std::isfinite(tm)) std::printf("  time margin between the first two movers: %.4g s\n", tm);
+  }
+  if (std::isfinite(scalar(sim, "free_jet.exponent"))) {
+    any = true;
+    std::printf("  free jet: centreline decay exponent %.4f +- %.4f (standard error; Bickley theory -1/3)\n",
+                scalar(sim, "free_jet.exponent"), json_number(text, "exponent_se"));
+    std::printf("  free jet: virtual origin lambda = %.4g m (%.3g nozzle widths)\n", scalar(sim, "free_jet.lambda_m"),
+                scalar(sim, "free_jet.lambda_over_b"));
+  }
+  if (std::isfinite(scalar(sim, "bed.peak_wall_shear_Pa"))) {
+    any = true;
+    std::printf("  bed: peak wall shear %.4g Pa at x/H = %+.2f\n", scalar(sim, "bed.peak_wall_shear_Pa"),
+                scalar(sim, "bed.peak_wall_shear_x_over_H"));
+    std::printf("  bed: peak pressure %.4g Pa at x/H = %+.2f\n", scalar(sim, "bed.peak_pressure_Pa"),
+                scalar(sim, "bed.peak_pressure_x_over_H"));
+  }
+  if (std::isfinite(scalar(sim, "obstacles.drag_coefficient"))) {
+    any = true;
+    std::printf("  obstacles: drag coefficient c_D = %.4f, lift coefficient c_L = %.4f (per unit depth, mean inlet "
+                "velocity %.4g m/s)\n",
+                scalar(sim, "obstacles.drag_coefficient"), scalar(sim, "obstacles.lift_coefficient"),
+                json_number(text, "reference_velocity_m_per_s"));
+  }
+  if (std::isfinite(scalar(sim, "steady.reached")))
+    std::printf("  steady state: %s (watched value %.6g)\n", scalar(sim, "steady.reached") > 0 ? "reached" : "not reached",
+                scalar(sim, "steady.value"));
+  if (std::isfinite(scalar(sim, "grains.max_speed_m_per_s"))) {
+    any = true;
+    std::printf("  grains: fastest %.4g m/s; %.0f left the domain\n", scalar(sim, "grains.max_speed_m_per_s"),
+                scalar(sim, "grains.left_domain_count", 0));
+  }
+  if (!any) std::printf("  (this scene has no analysis; see series/ and summary.json)\n");
+  std::printf("  stop reason: %s\n", stop_reason.c_str());
+}
+
+// The domain snapped to whole cells is expected (a size that is not a multiple of dx) and
+// harmless; Simulation lists it with its warnings, the run prints it as a note (as `check` does).
+bool is_note(const std::string& w) { return w.rfind("domain snapped to whole cells", 0) == 0; }
+std::vector<std::string> build_notes(const sim::Simulation& sim) {
+  std::vector<std::string> v;
+  for (auto& w : sim.warnings())
+    if (is_note(w)) v.push_back(w);
+  return v;
+}
+std::vector<std::string> run_warnings(const sim::Simulation& sim) {
+  std::vector<std::string> v;
+  for (auto& w : sim.warnings())
+    if (!is_note(w)) v.push_back(w);
+  return v;
+}
+
+// `check`: the grains the run will have. A bed file or [[grain]] list is counted (the file is
+// read, nothing is built); a generated bed is estimated from its area and size distribution as
+// preflight's memory estimate does (sim/units/preflight.cpp estimate_memory: bed area x packing
+// fraction 0.85 / mean disk area), since check deposits no bed.
+double generated_bed_estimate(const scene::SceneSpec& s) {
+  const double d = s.grains.mean_diameter, pd = s.grains.polydispersity;
+  const double dmin = 2 * d / (1 + pd), dmax = pd * dmin;
+  const double area = 0.25 * std::numbers::pi * (d * d + (dmax - dmin) * (dmax - dmin) / 12);
+  return 0.85 * s.lx * s.grains.bed_height / area;
+}
+
+void print_grain_count(const scene::SceneSpec& s) {
+  const bool generated = s.grains.mean_diameter > 0 && s.grains.bed_file.empty();
+  auto estimate_line = [&](const char* what, std::size_t explicit_n) {
+    std::printf("%s: about %.0f (estimated from the generated bed's area %.4g x %.4g m and its sizes: mean diameter "
+                "%.4g m, polydispersity %.3g%s; `run` deposits the bed and counts them)\n",
+                what, generated_bed_estimate(s) + double(explicit_n), s.lx, s.grains.bed_height, s.grains.mean_diameter,
+                s.grains.polydispersity, explicit_n ? ", plus the explicit entries" : "");
+  };
+  if (s.has(scene::Effect::Grains)) {
+    if (generated)
+      estimate_line("grains", s.grains.list.size());
+    else  // a bed file and/or [[grain]] entries: counted (no generation on this path)
+      std::printf("grains: %zu (%s)\n", sim::load_grains(s).size(),
+                  s.grains.bed_file.empty() ? "[[grain]] entries" : ("bed file " + s.grains.bed_file).c_str());
+  }
+  if (s.has(scene::Effect::Obstacles)) {
+    if (s.obstacle_bed.empty() && s.grains.mean_diameter > 0 && !s.has(scene::Effect::Grains))
+      estimate_line("fixed disks", s.obstacles.size());  // a generated fixed bed
+    else
+      std::printf("fixed disks: %zu (%s)\n", sim::load_fixed_disks(s).size(),
+                  s.obstacle_bed.empty() ? "[[obstacle]] entries" : ("bed file " + s.obstacle_bed).c_str());
+  }
+}
+
+// `check`: the lattice has whole cells; the run snaps the domain to them (sim/simulation), and
+// check says so beforehand. A note, not a warning.
+void print_snapping(const scene::SceneSpec& s) {
+  if (!s.has(scene::Effect::Fluid)) return;
+  const double lx = std::lround(s.lx / s.dx) * s.dx, ly = std::lround(s.ly / s.dx) * s.dx;
+  if (std::abs(lx - s.lx) > 1e-9 * s.lx || std::abs(ly - s.ly) > 1e-9 * s.ly)
+    std::printf("domain: snapped to whole cells, %.6g x %.6g m (was %.6g x %.6g m; %ld x %ld cells of %.6g m)\n", lx, ly,
+                s.lx, s.ly, std::lround(s.lx / s.dx), std::lround(s.ly / s.dx), s.dx);
+  else
+    std::printf("domain: %.6g x %.6g m = %ld x %ld whole cells of %.6g m (no snapping)\n", s.lx, s.ly,
+                std::lround(s.lx / s.dx), std::lround(s.ly / s.dx), s.dx);
 }
 
 }  // namespace
@@ -371,20 +558,23 @@ int run_main(const RunOptions& o) {
     const double avail = available_memory_bytes();
     if (o.check_only) {
       // validate and print; build nothing (no bed is generated, no lattice allocated)
-      std::fprintf(stderr, "scene %s (%s)\n%s", spec.name.c_str(), o.scene.c_str(), units::format_table(pre).c_str());
-      std::fprintf(stderr, "memory estimate: %s (lattice %s, fields %s, coupling %s, DEM %s); available: %s\n",
-                   units::format_bytes(pre.memory.total()).c_str(), units::format_bytes(pre.memory.lattice).c_str(),
-                   units::format_bytes(pre.memory.fields).c_str(), units::format_bytes(pre.memory.coupling).c_str(),
-                   units::format_bytes(pre.memory.dem).c_str(), avail > 0 ? units::format_bytes(avail).c_str() : "unknown");
+      std::printf("scene %s (%s)\n%s", spec.name.c_str(), o.scene.c_str(), units::format_table(pre).c_str());
+      for (auto& w : pre.warnings) std::fprintf(stderr, "  warning: %s\n", w.c_str());
+      print_grain_count(spec);
+      print_snapping(spec);
+      std::printf("memory estimate: %s (lattice %s, fields %s, coupling %s, DEM %s); available: %s\n",
+                  units::format_bytes(pre.memory.total()).c_str(), units::format_bytes(pre.memory.lattice).c_str(),
+                  units::format_bytes(pre.memory.fields).c_str(), units::format_bytes(pre.memory.coupling).c_str(),
+                  units::format_bytes(pre.memory.dem).c_str(), avail > 0 ? units::format_bytes(avail).c_str() : "unknown");
       try {
         units::check_memory(spec, pre, avail);
       } catch (const InputError& e) {
         throw scene::located(spec, e);
       }
-      std::fprintf(stderr, "step plan (effects: %s)\n", spec.effects.joined().c_str());
-      for (auto& n : sim::planned_stages(spec)) std::fprintf(stderr, "  %s\n", n.c_str());
-      std::fprintf(stderr, "%s", format_prediction(predict_scene_cost(spec, omp_get_max_threads())).c_str());  // cost_model.hpp
-      std::fprintf(stderr, "check: scene is valid; nothing was run or written\n");
+      std::printf("step plan (effects: %s)\n", spec.effects.joined().c_str());
+      for (auto& n : sim::planned_stages(spec)) std::printf("  %s\n", n.c_str());
+      std::printf("%s", format_prediction(predict_scene_cost(spec, omp_get_max_threads())).c_str());  // cost_model.hpp
+      std::printf("check: scene is valid; nothing was run or written\n");
       return kOk;
     }
     try {
@@ -392,7 +582,7 @@ int run_main(const RunOptions& o) {
     } catch (const InputError& e) {
       throw scene::located(spec, e);
     }
-    if (!o.quiet) std::fprintf(stderr, "%s", format_prediction(predict_scene_cost(spec, omp_get_max_threads())).c_str());
+    if (!o.quiet) std::printf("%s", format_prediction(predict_scene_cost(spec, omp_get_max_threads())).c_str());
     out = o.out.empty() ? "out/" + spec.name : o.out;
     validate_out(out, o.force);
     try {
@@ -417,6 +607,7 @@ int run_main(const RunOptions& o) {
       summary["scene"] = scene_echo(spec);
       summary["units"] = units_json(pre);
       summary["warnings"] = pre.warnings;
+      summary["notes"] = pre.notes;
       summary["simulated_time_s"] = 0.0;
       io::write_file_atomic(out + "/summary.json", summary.dump());
       io::write_file_atomic(out + "/results.tsv", "status\tunstable\nexit_code\t3\nsimulated_time_s\t0\n");
@@ -425,15 +616,16 @@ int run_main(const RunOptions& o) {
       return kUnstable;
     }
     if (!o.quiet) {
-      std::fprintf(stderr, "scene %s (%s)\n", spec.name.c_str(), o.scene.c_str());
-      std::fprintf(stderr, "%s", units::format_table(sim->units()).c_str());
-      for (auto& w : sim->warnings())
-        if (std::find(sim->units().warnings.begin(), sim->units().warnings.end(), w) == sim->units().warnings.end())
-          std::fprintf(stderr, "  warning: %s\n", w.c_str());
+      std::printf("scene %s (%s)\n", spec.name.c_str(), o.scene.c_str());
+      std::printf("%s", units::format_table(sim->units()).c_str());  // notes included, printed once
       print_plan(*sim);
-      std::fprintf(stderr, "memory by module:");
-      for (auto& [k, v] : sim->bytes_by_module()) std::fprintf(stderr, " %s %.1f MB", k.c_str(), v * 1e-6);
-      std::fprintf(stderr, "\n");
+      std::printf("memory by module:");
+      for (auto& [k, v] : sim->bytes_by_module()) std::printf(" %s %.1f MB", k.c_str(), v * 1e-6);
+      std::printf("\n");
+      std::fflush(stdout);
+      for (auto& n : build_notes(*sim)) std::printf("  note: %s\n", n.c_str());
+      std::fflush(stdout);
+      for (auto& w : run_warnings(*sim)) std::fprintf(stderr, "  warning: %s\n", w.c_str());  // preflight's and the build's
     }
     prepare_out(out, o.force, o.scene);
   } catch (const InputError& e) {
@@ -458,6 +650,23 @@ int run_main(const RunOptions& o) {
   double last_good_time = -1;
   const double t0 = now_s();
   SeriesWriter series_files;
+  // The event line, once per run, at the first output (or the end) after the first grain moved:
+  // the view's first-mover flag tells that one has (fields are cached when a frame was just
+  // drawn); results() then gives its exact id, time, x/H and inlet velocity.
+  bool onset_announced = !spec.has(scene::Effect::Grains);
+  auto announce_onset = [&]() {
+    if (onset_announced) return;
+    bool moved = false;
+    for (auto& d : sim->view().disks) moved = moved || (d.kind == DiskKind::Grain && d.first_mover_rank == 1);
+    if (!moved) return;
+    onset_announced = true;
+    const auto mv = first_movers(sim->results().dump());
+    if (mv.empty()) return;
+    if (prog.tty && !o.quiet) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+    std::printf("onset: first mover %s\n", mover_line(mv[0]).c_str());
+    std::fflush(stdout);
+  };
   // One output: the guard first (an instability found here throws before anything of this state
   // is written, so frames, snapshots and series stop at the last good output), then the series
   // row (appended to series/*.csv at once), snapshots and frames.
@@ -479,6 +688,7 @@ int run_main(const RunOptions& o) {
     }
     if (spec.output.frames.empty()) ++frames.index;
     else frames.write(*sim, out);  // same index as the snapshot: render RUNDIR reproduces it
+    announce_onset();
   };
   try {
     output();
@@ -547,6 +757,48 @@ int run_main(const RunOptions& o) {
   }
   prog.update(*sim, true);
   const double wall = now_s() - t0;
+  if (code != kUnstable) announce_onset();  // stopped at onset between two outputs
+
+  // the results, once (also what the stop reason is read from)
+  io::Json results;
+  std::string results_error, results_text;
+  bool have_results = false;
+  if (code != kUnstable) {
+    try {
+      results = sim->results();
+      results_text = results.dump();
+      have_results = true;
+    } catch (const std::exception& e) {
+      results_error = e.what();
+    }
+  }
+  // why the run ended where it did: summary.json "status" and the bar's last line
+  std::string stop_reason;
+  char why[300];
+  if (code == kOk && sim->time() < spec.duration - 0.5 * sim->dt()) {
+    if (spec.onset.stop_at_onset && scalar(*sim, "onset.moved", 0) > 0) {
+      status = "stopped_at_onset";
+      stop_reason = "the first grain moved and onset.stop_at_onset = true";
+    } else if (scalar(*sim, "steady.reached", 0) > 0) {
+      status = "steady";
+      std::snprintf(why, sizeof why,
+                    "steady state: the watched value changed by less than analysis.steady_tolerance = %.3g over "
+                    "analysis.steady_window = %.3g s",
+                    spec.analysis.steady_tolerance, spec.analysis.steady_window);
+      stop_reason = why;
+    } else {
+      status = "stopped";
+      stop_reason = "stopped early by the simulation";
+    }
+  } else if (code == kOk) {
+    std::snprintf(why, sizeof why, "reached scene.duration = %.6g s", spec.duration);
+    stop_reason = why;
+  } else if (code == kInterrupted) {
+    stop_reason = "interrupted (SIGINT / SIGTERM)";
+  } else {
+    stop_reason = "numerical instability (" + failed_part + ")";
+  }
+  prog.stopped(*sim, stop_reason);
 
   // ---- summary: everything the run has, also after Ctrl-C or an instability ----
   io::Json summary = io::Json::object();
@@ -560,7 +812,13 @@ int run_main(const RunOptions& o) {
   }
   summary["scene"] = scene_echo(spec);
   summary["units"] = units_json(sim->units());
-  summary["warnings"] = sim->warnings();
+  summary["stop_reason"] = stop_reason;
+  summary["warnings"] = run_warnings(*sim);
+  {
+    auto notes = sim->units().notes;
+    for (auto& n : build_notes(*sim)) notes.push_back(n);
+    summary["notes"] = notes;
+  }
   summary["plan"] = plan_json(sim->plan(), wall);
   summary["subcycles"] = sim->plan().subcycles();
   io::Json timing = io::Json::object();
@@ -583,18 +841,14 @@ int run_main(const RunOptions& o) {
   if (sim->cells()) mem["bytes_per_cell"] = double(total) / double(sim->cells());
   summary["memory_bytes"] = mem;
   summary["simulated_time_s"] = sim->time();
-  if (code != kUnstable) {
-    try {
-      summary["results"] = sim->results();
-    } catch (const std::exception& e) {
-      summary["results_error"] = e.what();
-    }
-  }
+  if (have_results) summary["results"] = results;
+  if (!results_error.empty()) summary["results_error"] = results_error;
   series_files.sync(out, sim->series());
   for (auto& [name, table] : sim->result_tables()) table.save(out + "/series/" + name + ".csv");
   io::write_file_atomic(out + "/summary.json", summary.dump());
   // flat scalar results for studies
-  std::string tsv = "status\t" + status + "\nexit_code\t" + std::to_string(code) + "\n";
+  // results.tsv: "done" for every normal end (the studies read it); summary.json has the reason
+  std::string tsv = "status\t" + std::string(code == kOk ? "done" : status) + "\nexit_code\t" + std::to_string(code) + "\n";
   char b[128];
   std::snprintf(b, sizeof b, "wall_time_s\t%.6g\nsteps\t%llu\nsimulated_time_s\t%.9g\n", wall,
                 (unsigned long long)sim->steps(), sim->time());
@@ -629,15 +883,26 @@ int run_main(const RunOptions& o) {
     }
   }
   if (!o.quiet) print_breakdown(*sim, frames.seconds, wall);
+  if (have_results) print_results(*sim, results_text, stop_reason);
+  int movie_code = kOk;
   if (o.movie && !spec.output.frames.empty()) {
     std::string msg;
-    int rc = render::make_movie(out + "/frames", spec.output.frames[0], out + "/" + spec.output.frames[0] + ".mp4", 20, &msg);
-    std::fprintf(stderr, "%s\n", msg.c_str());
-    (void)rc;
+    const std::string mp4 = out + "/" + spec.output.frames[0] + ".mp4";
+    int rc = render::make_movie(out + "/frames", spec.output.frames[0], mp4, 20, &msg);
+    std::fflush(stdout);
+    if (rc != 0) {
+      std::fprintf(stderr, "error: movie %s not written (exit %d): %s\n", mp4.c_str(), rc, msg.c_str());
+      movie_code = kMovieFailed;
+    } else {
+      std::printf("%s\n", msg.c_str());
+    }
+  } else if (o.movie) {
+    std::fprintf(stderr, "warning: --movie: the scene writes no frames (output.frames is empty), so no movie\n");
   }
-  std::fprintf(stderr, "%s: %s (%.2f s wall, %llu steps); outputs in %s/\n", spec.name.c_str(), status.c_str(), wall,
-               (unsigned long long)sim->steps(), out.c_str());
-  return code;
+  std::printf("%s: %s (%.2f s wall, %llu steps); outputs in %s/\n", spec.name.c_str(), status.c_str(), wall,
+              (unsigned long long)sim->steps(), out.c_str());
+  std::fflush(stdout);
+  return code != kOk ? code : movie_code;
 }
 
 }  // namespace je::app

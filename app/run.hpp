@@ -7,8 +7,9 @@
 namespace je::app {
 
 // Exit codes (README "Exit codes"): 0 done, 1 internal error, 2 bad input or refused by
-// preflight, 3 numerical instability, 130 interrupted (Ctrl-C; outputs written).
-enum ExitCode { kOk = 0, kInternal = 1, kBadInput = 2, kUnstable = 3, kInterrupted = 130 };
+// preflight, 3 numerical instability, 4 the run finished but its movie (--movie) could not be
+// made, 130 interrupted (Ctrl-C; outputs written).
+enum ExitCode { kOk = 0, kInternal = 1, kBadInput = 2, kUnstable = 3, kMovieFailed = 4, kInterrupted = 130 };
 
 struct RunOptions {
   std::string scene;

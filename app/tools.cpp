@@ -145,11 +145,19 @@ int render_main(const RenderOptions& o) {
   return kOk;
 }
 
-int movie_main(const std::string& rundir, const std::string& field) {
+int movie_main(const MovieOptions& o) {
+  // --out: the MP4 to write (default RUNDIR/<field>.mp4); its folder must exist
+  const std::string mp4 = o.out.empty() ? o.rundir + "/" + o.field + ".mp4" : o.out;
+  const auto parent = std::filesystem::path(mp4).parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !std::filesystem::is_directory(parent, ec)) {
+    print_input_error(InputError(mp4, "--out", "folder '" + parent.string() + "' does not exist; create it or choose another --out"));
+    return kBadInput;
+  }
   std::string msg;
-  int rc = render::make_movie(rundir + "/frames", field, rundir + "/" + field + ".mp4", 20, &msg);
-  std::fprintf(stderr, "%s\n", msg.c_str());
-  return rc == 0 ? kOk : kBadInput;
+  int rc = render::make_movie(o.rundir + "/frames", o.field, mp4, o.fps, &msg);
+  if (rc == 0) std::printf("%s\n", msg.c_str());
+  return rc == 0 ? kOk : kBadInput;  // make_movie has written its reason to stderr
 }
 
 }  // namespace je::app

@@ -209,9 +209,14 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
                            ") exceeds the stability limit " + fmt(re_lim, 3) + " of " +
                            scene::name_of(fl.collision) + ": refine domain.dx to at most " + fmt_down(dx_max) + " m" + alt);
     }
-    if (p.mach > 0.1)
-      p.warnings.push_back("Mach " + fmt(p.mach, 3) + " of " + p.u_max_source + " > 0.1: compressibility error ~Ma^2 = " +
-                           fmt(p.mach * p.mach, 2) + "; raise fluid.lattice_speed for accuracy");
+    if (p.mach > kNoteMach)
+      p.warnings.push_back("Mach " + fmt(p.mach, 3) + " of " + p.u_max_source + " > " + fmt(kNoteMach, 2) +
+                           ": compressibility error ~Ma^2 = " + fmt(p.mach * p.mach, 2) +
+                           "; raise fluid.lattice_speed for accuracy");
+    else if (p.mach > 0.1)
+      p.notes.push_back("Mach " + fmt(p.mach, 3) + " of " + p.u_max_source + " (between 0.1 and " + fmt(kNoteMach, 2) +
+                        "): compressibility error ~Ma^2 = " + fmt(p.mach * p.mach, 2) +
+                        " of the dynamic pressure; raise fluid.lattice_speed to lower it");
     if (fl.collision == Collision::Bgk && p.tau < 0.55)
       p.warnings.push_back("BGK with tau = " + fmt(p.tau, 4) + " < 0.55 is close to its stability limit; "
                            "MRT (fluid.collision = \"mrt\") is more robust");
@@ -268,8 +273,11 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
                                " m): below the cell diagonal (1.41 cells) a grain can lie between lattice nodes and "
                                "cover none, so the fluid does not see it. Refine domain.dx to at most " +
                                fmt_down(dh_min / 4) + " m (4 cells) or raise grains.hydraulic_radius_factor");
+        // Between 4 cells (what the refusal's fix above aims for) and 10 this is the shipped scenes'
+        // deliberate resolution (8.35 cells is the paper's Table 1 for its 3 mm grains): a note;
+        // below 4 cells a warning.
         if (p.cells_per_hydraulic_diameter < 10)
-          p.warnings.push_back(
+          (p.cells_per_hydraulic_diameter < kWarnCellsPerHydraulicDiameter ? p.warnings : p.notes).push_back(
               "only " + fmt(p.cells_per_hydraulic_diameter, 3) +
               " cells across the smallest hydraulic diameter: grain forces are under-resolved. No error has been "
               "measured at this resolution; the coarsest measured case, the cylinder drag benchmark of Schaefer & "
@@ -333,9 +341,15 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
                                " s above half the stability limit " + fmt(p.dem_stability_dt, 3) +
                                " s: raise coupling.max_subcycles to " + std::to_string(p.subcycles) +
                                " or raise fluid.lattice_speed");
-        p.warnings.push_back("sub-cycles capped at " + std::to_string(s.coupling.max_subcycles) + " (wanted " +
-                             std::to_string(p.subcycles) + "): " +
-                             fmt(p.dem_contact_time / dt_capped, 3) + " DEM steps per contact");
+        // a cap the scene sets itself (the paper's 2) is a deliberate choice: a note; the default
+        // cap reached silently is a warning
+        const std::string msg = "sub-cycles capped at " + std::to_string(s.coupling.max_subcycles) + " (wanted " +
+                                std::to_string(p.subcycles) + "): " + fmt(p.dem_contact_time / dt_capped, 3) +
+                                " DEM steps per contact";
+        if (s.locations.count("coupling.max_subcycles"))
+          p.notes.push_back(msg + " (coupling.max_subcycles set by the scene)");
+        else
+          p.warnings.push_back(msg);
         p.subcycles = s.coupling.max_subcycles;
       }
       p.dem_dt = p.scale.dt / p.subcycles;
@@ -363,7 +377,7 @@ std::string format_table(const Preflight& p) {
     std::snprintf(b, sizeof b, "  %-44s %12.6g %s\n", r.label.c_str(), r.value, r.unit.c_str());
     os << b;
   }
-  for (auto& w : p.warnings) os << "  warning: " << w << "\n";
+  for (auto& n : p.notes) os << "  note: " << n << "\n";
   return os.str();
 }
 

@@ -32,11 +32,17 @@ struct Row {
 // what is prescribed (a jet's core near the nozzle, the flow between grains) without an accepted
 // run being stopped at the same number it was accepted with.
 inline constexpr double kMaxMach = 0.25;
+// Above 0.1 the compressibility error (~Ma^2) is worth stating; up to kNoteMach (Table 1 of the
+// paper runs at 0.104) it is a note in the units table, above it a warning.
+inline constexpr double kNoteMach = 0.15;
 
 // Cells across the smallest hydraulic diameter below which a grain can fall between lattice
 // nodes and cover none (a disk covers a node wherever it lies only if its diameter is at least
 // the cell diagonal sqrt(2) dx): the fluid does not see it, the coupling is meaningless.
 inline constexpr double kMinCellsPerHydraulicDiameter = 1.4142135623730951;
+// Below this many cells per hydraulic diameter the under-resolution is a warning; from it up to
+// 10 cells a note (the 4-cell target the refusal's fix names; the shipped scenes use 4.2 and 8.35).
+inline constexpr double kWarnCellsPerHydraulicDiameter = 4;
 
 struct MemoryEstimate {  // bytes, estimated from the scene before anything is allocated
   double lattice = 0, fields = 0, coupling = 0, dem = 0;
@@ -58,7 +64,10 @@ struct Preflight {
   MemoryEstimate memory;
   double grain_count_estimate = 0;
   std::vector<Row> rows;
-  std::vector<std::string> warnings;
+  std::vector<std::string> warnings;  // something the user probably did not intend (stderr)
+  // deliberate, documented choices the user should know of but not act on (printed once in the
+  // units table): Mach in (0.1, 0.15], a sub-cycle cap the scene sets itself
+  std::vector<std::string> notes;
 };
 
 struct GrainRange {  // radii actually present (from the bed file when it is loaded)
@@ -73,7 +82,7 @@ double max_grid_reynolds(scene::Collision c);
 
 GrainRange grain_range(const scene::SceneSpec& s);
 
-// Throws InputError for what cannot be stable or meaningful; fills warnings otherwise.
+// Throws InputError for what cannot be stable or meaningful; fills warnings and notes otherwise.
 Preflight preflight(const scene::SceneSpec& s, GrainRange radii);
 inline Preflight preflight(const scene::SceneSpec& s) { return preflight(s, grain_range(s)); }
 

@@ -109,9 +109,16 @@ TEST_CASE("reduced free jet: decay exponent within 10 % of -1/3 (Bickley 1937)",
   // Reference: laminar plane jet, u_m ~ (h + lambda)^(-1/3) (docs/references.md section 5; paper eqs. 2-5).
   // Tolerance 10 % on the exponent (issue #3), collapse residual below 0.1 of u_m on the sech^2 law.
   std::string out = tmpdir("free_jet");
-  REQUIRE(run("run " + kScenes + "free_jet_ci.toml --out " + out + " --quiet") == 0);
+  std::string log;
+  REQUIRE(run("run " + kScenes + "free_jet_ci.toml --out " + out + " --quiet", &log) == 0);
   auto r = read_tsv(out + "/results.tsv");
   REQUIRE(r.count("free_jet.exponent"));
+  // the terminal shows the answer (issue 13 item 1) and a shipped scene runs without warnings (item 7)
+  CHECK(log.find("free jet: centreline decay exponent -0.") != std::string::npos);
+  CHECK(log.find(" +- 0.") != std::string::npos);
+  CHECK(log.find("virtual origin lambda = ") != std::string::npos);
+  CHECK(log.find("stop reason: reached scene.duration = 0.4 s") != std::string::npos);
+  CHECK(log.find("warning") == std::string::npos);
   CHECK(std::abs(r["free_jet.exponent"] + 1.0 / 3.0) < 0.1 / 3.0);
   CHECK(r["free_jet.collapse_rms"] < 0.1);
   for (auto f : {"summary.json", "series/centreline.csv", "series/profiles.csv", "series/halfwidth.csv",
@@ -126,7 +133,20 @@ TEST_CASE("reduced free jet: decay exponent within 10 % of -1/3 (Bickley 1937)",
 
 TEST_CASE("reduced jet on a fixed bed runs and writes profiles and per-grain hot spots", "[integration]") {
   std::string out = tmpdir("fixed_bed");
-  REQUIRE(run("run " + kScenes + "jet_fixed_bed_ci.toml --out " + out + " --quiet --set output.snapshots=true") == 0);
+  std::string log;
+  REQUIRE(run("run " + kScenes + "jet_fixed_bed_ci.toml --out " + out + " --quiet --set output.snapshots=true", &log) == 0);
+  // the results block names the bed's peaks with their units and places (issue 13 item 1)
+  CHECK(log.find("bed: peak wall shear ") != std::string::npos);
+  CHECK(log.find(" Pa at x/H = ") != std::string::npos);
+  CHECK(log.find("bed: peak pressure ") != std::string::npos);
+  // a shipped scene runs without warnings: its domain snapping to whole cells is a note (item 7)
+  CHECK(log.find("warning") == std::string::npos);
+  std::ifstream sj(out + "/summary.json");
+  std::stringstream summary;
+  summary << sj.rdbuf();
+  const auto notes = summary.str().find("\"notes\": [");
+  REQUIRE(notes != std::string::npos);
+  CHECK(summary.str().find("domain snapped to whole cells", notes) != std::string::npos);
   for (auto f : {"series/surface_profiles.csv", "series/grain_hot_spots.csv", "series/surface_elevation_fixed.csv",
                  "series/impinging_centreline.csv", "plots/surface_profiles.png", "plots/grain_hot_spots.png"})
     CHECK(fs::exists(out + "/" + f));
@@ -340,7 +360,7 @@ TEST_CASE("the coupling guard reports a grain's speed in m/s at the run's dx and
 }
 
 TEST_CASE("check's memory estimate is within 25 % of what a run allocates", "[integration]") {
-  for (const std::string scene : {kScenes + "jet_fixed_bed_ci.toml", box_scene("mem")}) {
+  for (const std::string& scene : {kScenes + "jet_fixed_bed_ci.toml", box_scene("mem")}) {
     std::string err;
     REQUIRE(run("check " + scene, &err) == 0);
     const auto k = err.find("memory estimate (lattice, fields, links, DEM)");
@@ -410,5 +430,132 @@ TEST_CASE("when the grains report an instability of the fluid, the diagnosis nam
   CHECK(err.find("numerical instability (fluid)") != std::string::npos);
   CHECK(err.find("reported first as a symptom by the grains: coupling: grain 0") != std::string::npos);
   CHECK(slurp(out + "/summary.json").find("\"failed_part\": \"fluid\"") != std::string::npos);
+  fs::remove(scene);
+}
+
+// ---- issue 13 items 1 and 8: what the terminal says, check's counts, movie options ----
+namespace {
+// stdout and stderr apart (run() merges them)
+int run_split(const std::string& args, std::string* out, std::string* err, const std::string& env = "") {
+  static int calls = 0;
+  const std::string base = (fs::temp_directory_path() / ("je_cli_split_" + std::to_string(::getpid()) + "_" +
+                                                         std::to_string(calls++)))
+                               .string();
+  int rc = std::system((env + " " + kBin + " " + args + " > " + base + ".out 2> " + base + ".err").c_str());
+  auto slurp = [](const std::string& p) {
+    std::ifstream f(p);
+    std::stringstream ss;
+    ss << f.rdbuf();
+    return ss.str();
+  };
+  if (out) *out = slurp(base + ".out");
+  if (err) *err = slurp(base + ".err");
+  fs::remove(base + ".out");
+  fs::remove(base + ".err");
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string slurp_file(const std::string& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// one grain launched at 0.3 m/s in still water in a closed 1 cm box: it passes the onset
+// threshold (0.1 D = 0.2 mm) within a few ms, far before scene.duration = 1 s
+std::string launch_scene(const std::string& name) {
+  std::string scene = tmpdir(name) + ".toml";
+  std::ofstream f(scene);
+  f << "[scene]\nname = \"launch\"\neffects = [\"fluid\", \"grains\", \"coupling\"]\nduration = 1.0\n"
+       "[domain]\nsize = [0.01, 0.01]\ndx = 2e-4\n"
+       "[fluid]\ndensity = 1000.0\nviscosity = 1e-5\nlattice_speed = 10.0\n"
+       "[[grain]]\ncenter = [0.005, 0.005]\nradius = 1e-3\nvelocity = [0.3, 0.0]\n[grains]\ndensity = 2500.0\n"
+       "[onset]\nstop_at_onset = true\n[output]\nframes = []\nevery = 0.002\n";
+  return scene;
+}
+}  // namespace
+
+TEST_CASE("a run stopped at onset prints the event and a results block on stdout and says why it stopped",
+          "[integration]") {
+  const std::string scene = launch_scene("onset_stop"), dir = tmpdir("onset_stop_run");
+  std::string out, err;
+  REQUIRE(run_split("run " + scene + " --out " + dir + " --threads 1", &out, &err) == 0);
+  // the event line, once, with id, time, x/H and inlet velocity (0: no inlet)
+  const auto ev = out.find("onset: first mover grain 0 at t = ");
+  REQUIRE(ev != std::string::npos);
+  CHECK(out.find("onset: first mover", ev + 1) == std::string::npos);
+  CHECK(out.find("x/H = ") != std::string::npos);
+  CHECK(out.find("inlet velocity U = 0.000 m/s") != std::string::npos);
+  // the results block with the stop reason; tables on stdout, progress on stderr
+  CHECK(out.find("results (t = ") != std::string::npos);
+  CHECK(out.find("first  mover: grain 0") != std::string::npos);
+  CHECK(out.find("stop reason: the first grain moved and onset.stop_at_onset = true") != std::string::npos);
+  CHECK(out.find("units and stability") != std::string::npos);
+  CHECK(out.find("time per stage") != std::string::npos);
+  CHECK(err.find("units and stability") == std::string::npos);
+  CHECK(err.find("results (") == std::string::npos);
+  // the bar's last line says why it ended early; no ETA at well under 3 % of the run
+  CHECK(err.find("stopped at t = ") != std::string::npos);
+  CHECK(err.find("of scene.duration = 1 s): the first grain moved") != std::string::npos);
+  CHECK(err.find("ETA --") != std::string::npos);
+  const std::string summary = slurp_file(dir + "/summary.json");
+  CHECK(summary.find("\"status\": \"stopped_at_onset\"") != std::string::npos);
+  CHECK(summary.find("\"stop_reason\": \"the first grain moved") != std::string::npos);
+  auto tsv = read_tsv(dir + "/results.tsv");
+  CHECK(tsv["simulated_time_s"] < 0.05);  // stopped, not run to 1 s
+  CHECK(tsv["onset.grain_id"] == 0);
+  fs::remove_all(dir);
+  fs::remove(scene);
+}
+
+TEST_CASE("check prints the grain count, the memory estimate and the domain snapping; notes are not warnings",
+          "[integration]") {
+  std::string out, err;
+  // a generated bed: estimated from its area and sizes (nothing is deposited by check)
+  REQUIRE(run_split("check " + kScenes + "erosion_onset.toml", &out, &err) == 0);
+  CHECK(out.find("grains: about ") != std::string::npos);
+  CHECK(err.find("warning") == std::string::npos);
+  // a bed file: counted; the paper's Table 1 scene
+  REQUIRE(run_split("check " + kScenes + "erosion_onset_paper.toml", &out, &err) == 0);
+  CHECK(out.find("grains: 2494 (bed file ") != std::string::npos);
+  CHECK(out.find("memory estimate: ") != std::string::npos);
+  CHECK(out.find("whole cells") != std::string::npos);
+  CHECK(out.find("note: Mach 0.104") != std::string::npos);  // Table 1's Mach: a note, once
+  CHECK(err.find("warning") == std::string::npos);
+  // explicit grains are counted
+  const std::string scene = launch_scene("check_count");
+  REQUIRE(run_split("check " + scene, &out, &err) == 0);
+  CHECK(out.find("grains: 1 ([[grain]] entries)") != std::string::npos);
+  CHECK(out.find("(no snapping)") != std::string::npos);
+  // a domain that is not a whole number of cells: the snapping is said before the run
+  REQUIRE(run_split("check " + scene + " --set 'domain.size=[0.01012, 0.01]'", &out, &err) == 0);
+  CHECK(out.find("snapped to whole cells, 0.0102 x 0.01 m") != std::string::npos);
+  fs::remove(scene);
+}
+
+TEST_CASE("movie takes --fps and --out; a failed movie after run --movie is an error with exit code 4",
+          "[integration]") {
+  const std::string scene = launch_scene("movie"), dir = tmpdir("movie_run");
+  std::string out, err;
+  // no ffmpeg on PATH: the run finishes and writes its outputs, then reports the movie and exits 4
+  const std::string args = "run " + scene + " --out " + dir + " --quiet --threads 1 --movie --set scene.duration=0.004 "
+                           "--set onset.stop_at_onset=false --set 'output.frames=[\"speed\"]' --set output.every=0.001";
+  CHECK(run_split(args, &out, &err, "PATH=/nonexistent") == 4);
+  CHECK(err.find("error: movie ") != std::string::npos);
+  CHECK(fs::exists(dir + "/summary.json"));
+  CHECK(fs::exists(dir + "/frames/speed_00000.png"));
+  // movie options: out of range or an --out in a missing folder exit 2 and write nothing
+  CHECK(run_split("movie " + dir + " --fps 0", &out, &err) == 2);
+  CHECK(run_split("movie " + dir + " --out " + dir + "/no/such/folder/m.mp4", &out, &err) == 2);
+  CHECK(err.find("--out") != std::string::npos);
+  if (std::system("command -v ffmpeg > /dev/null 2>&1") == 0) {
+    const std::string mp4 = tmpdir("movie_out") + ".mp4";
+    CHECK(run_split("movie " + dir + " --fps 5 --out " + mp4, &out, &err) == 0);
+    CHECK(fs::exists(mp4));
+    CHECK(!fs::exists(dir + "/speed.mp4"));
+    fs::remove(mp4);
+  }
+  fs::remove_all(dir);
   fs::remove(scene);
 }

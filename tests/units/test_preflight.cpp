@@ -1,5 +1,6 @@
 // Preflight: the units table for the paper's Table 1 and the refusals with their fixes.
 #include <catch2/catch.hpp>
+#include <filesystem>
 
 #include "sim/scene/parse.hpp"
 #include "sim/lbm/guard.hpp"
@@ -56,7 +57,9 @@ TEST_CASE("tau = 0.501 with BGK is refused; with MRT the message names the limit
   } catch (const InputError& e) {
     CHECK(std::string(e.what()).find("use fluid.collision = \"mrt\"") != std::string::npos);
   }
-  auto m = scene::load_scene(scene_path("free_jet_ci.toml"), {"fluid.collision=mrt", "fluid.viscosity=" + std::to_string(nu)});
+  // free_jet_ci.toml sets mrt_magic_sq = true, which has TRT's limit (10): plain MRT for its 60
+  auto m = scene::load_scene(scene_path("free_jet_ci.toml"), {"fluid.collision=mrt", "fluid.mrt_magic_sq=false",
+                                                              "fluid.viscosity=" + std::to_string(nu)});
   try {
     units::preflight(m);
     FAIL("expected refusal");
@@ -177,4 +180,77 @@ TEST_CASE("a contact stiffness too soft for the generated bed's weight is refuse
     CHECK(std::string(e.what()).find("Raise grains.kn to at least") != std::string::npos);
   }
   CHECK_NOTHROW(units::preflight(scene::load_scene(scene_path("erosion_onset.toml"))));
+}
+
+TEST_CASE("every shipped scene passes preflight without warnings; deliberate choices are notes (issue 13 item 7)",
+          "[unit]") {
+  // A warning that always appears gets ignored: the shipped scenes must be clean. The paper's own
+  // choices (Table 1's Mach 0.104, the sub-cycle cap coupling.max_subcycles = 2) are notes.
+  namespace fs = std::filesystem;
+  int scenes = 0;
+  for (auto& e : fs::directory_iterator(std::string(JE_SOURCE_DIR) + "/assets/scenes")) {
+    if (e.path().extension() != ".toml") continue;
+    INFO(e.path().filename().string());
+    auto s = scene::load_scene(e.path().string());
+    units::Preflight p;
+    REQUIRE_NOTHROW(p = units::preflight(s));
+    std::string all;
+    for (auto& w : p.warnings) all += "warning: " + w + "\n";
+    INFO(all);
+    CHECK(p.warnings.empty());
+    ++scenes;
+  }
+  CHECK(scenes >= 10);
+}
+
+TEST_CASE("Mach between 0.1 and 0.15 is a note stating Ma^2, above 0.15 a warning", "[unit]") {
+  auto s = scene::load_scene(scene_path("erosion_onset_paper.toml"));
+  auto p = units::preflight(s);
+  REQUIRE(p.mach > 0.1);
+  REQUIRE(p.mach <= units::kNoteMach);
+  bool noted = false;
+  for (auto& n : p.notes) noted = noted || (n.find("Mach") != std::string::npos && n.find("Ma^2") != std::string::npos);
+  CHECK(noted);
+  for (auto& w : p.warnings) CHECK(w.find("Mach") == std::string::npos);
+  CHECK(units::format_table(p).find("note: Mach") != std::string::npos);
+  // the same jet at 2/3 of the lattice speed: Ma = 0.156 > 0.15 is a warning, not a note
+  s.fluid.lattice_speed *= 2.0 / 3.0;
+  s.fluid.viscosity *= 2.0 / 3.0;  // keep tau (nu_lu = nu / (c dx))
+  auto q = units::preflight(s);
+  REQUIRE(q.mach > units::kNoteMach);
+  bool warned = false;
+  for (auto& w : q.warnings) warned = warned || w.find("Mach") != std::string::npos;
+  CHECK(warned);
+  for (auto& n : q.notes) CHECK(n.find("Mach") == std::string::npos);
+}
+
+TEST_CASE("a sub-cycle cap the scene sets is a note; the default cap reached is a warning", "[unit]") {
+  auto s = scene::load_scene(scene_path("erosion_onset_paper.toml"));
+  REQUIRE(s.locations.count("coupling.max_subcycles"));  // the paper's explicit cap of 2
+  s.grains.contact.kn *= 2;  // a stiffer contact wants 3 sub-cycles; capped at 2 (still stable)
+  units::Preflight p;
+  REQUIRE_NOTHROW(p = units::preflight(s));
+  auto has = [](const std::vector<std::string>& v, const char* what) {
+    for (auto& x : v)
+      if (x.find(what) != std::string::npos) return true;
+    return false;
+  };
+  REQUIRE(p.subcycles == 2);
+  CHECK(has(p.notes, "sub-cycles capped at 2"));
+  CHECK(!has(p.warnings, "sub-cycles capped"));
+  s.locations.erase("coupling.max_subcycles");  // the same cap as the default, not chosen by the scene
+  auto q = units::preflight(s);
+  CHECK(has(q.warnings, "sub-cycles capped at 2"));
+  CHECK(!has(q.notes, "sub-cycles capped"));
+}
+
+TEST_CASE("grains at 4 to 10 cells per hydraulic diameter are a note, below 4 a warning", "[unit]") {
+  auto s = scene::load_scene(scene_path("erosion_onset.toml"));
+  auto p = units::preflight(s);
+  REQUIRE(p.cells_per_hydraulic_diameter >= units::kWarnCellsPerHydraulicDiameter);
+  REQUIRE(p.cells_per_hydraulic_diameter < 10);
+  bool noted = false;
+  for (auto& n : p.notes) noted = noted || n.find("cells across the smallest hydraulic diameter") != std::string::npos;
+  CHECK(noted);
+  for (auto& w : p.warnings) CHECK(w.find("cells across the smallest hydraulic diameter") == std::string::npos);
 }
