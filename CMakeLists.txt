@@ -14,8 +14,14 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(JE_NATIVE "Optimise for the build machine (-march=native)" ON)
 option(JE_WITH_MPI "Build the MPI study driver when Open MPI is found" ON)
 option(JE_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(JE_WERROR "Treat compiler warnings as errors (scripts/test.sh turns it on under CI)" OFF)
 
-add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)
+# -Wno-restrict: GCC 12 at -O3 reports false -Wrestrict overlaps inside libstdc++'s inlined
+# std::string operations (GCC bug 105329), not in our code.
+add_compile_options(-Wall -Wextra -Wno-restrict)
+if(JE_WERROR)
+  add_compile_options(-Werror)
+endif()
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O3)
   if(JE_NATIVE)

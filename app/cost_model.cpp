@@ -433,9 +433,9 @@ CostCoefficients calibrate_cost_model(bool quick) {
     st.lo = 0;
     st.hi = 0.3f;
     auto v = s.view();
-    (void)r.render(v, st);
+    r.render(v, st);  // warm-up (fonts, GL state): not timed
     t0 = now_s();
-    for (int i = 0; i < 3; ++i) (void)r.render(v, st);
+    for (int i = 0; i < 3; ++i) r.render(v, st);
     c.c_pixel = (now_s() - t0) / 3 / (1024.0 * 768.0);
     std::printf("  frames       %.3g s per cell (fields), %.3g s per pixel (render)\n", c.c_field, c.c_pixel);
   } catch (const std::exception& e) {

@@ -498,8 +498,9 @@ pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const 
     sigaction(SIGTERM, &sa, nullptr);
     execve(exe.c_str(), argv.data(), envp.data());
     const char msg[] = "jeterosion sweep: exec of the case binary failed\n";
-    ssize_t w = write(2, msg, sizeof msg - 1);
-    (void)w;
+    if (write(2, msg, sizeof msg - 1) < 0) {
+      // stderr is gone: nothing left to tell, the exit code 127 still reports the failure
+    }
     _exit(127);
   }
   return pid;

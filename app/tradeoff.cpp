@@ -140,7 +140,7 @@ int tradeoff_main(const TradeoffOptions& opt) {
     for (auto& val : vary.back().values) {
       auto ov = o.overrides;
       ov.push_back(vary.back().key + "=" + val);
-      (void)scene::load_scene(o.scene, ov);  // InputError names the key, as --set does
+      scene::load_scene(o.scene, ov);  // validation only: InputError names the key, as --set does
     }
   }
   if (o.jobs < 1) throw InputError("--jobs", "--jobs", "must be >= 1");

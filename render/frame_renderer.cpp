@@ -214,7 +214,7 @@ FrameLayout FrameRenderer::layout(const FrameView& v, const FrameStyle& s) const
   if (!valid_grain_colour(s.grain_colour))
     throw InputError("render", "output.grain_colour",
                      "unknown grain colour '" + s.grain_colour + "' (expected displacement, speed, hydraulic_force or none)");
-  (void)theme_for(s.theme);
+  theme_for(s.theme);  // throws InputError for an unknown theme, before anything is drawn
   Context& ctx = Context::instance();
   ImFont* font = ctx.font();
   const float fs = font->FontSize, row = fs + 7;

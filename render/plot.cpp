@@ -179,7 +179,7 @@ std::vector<Tick> make_ticks(const std::vector<double>& v) {
   return t;
 }
 
-PanelPlan plan_panel(const Plot& p, PixelRect box, int panel, float min_left = 0, float min_right = 0) {
+PanelPlan plan_panel(const Plot& p, PixelRect box, float min_left = 0, float min_right = 0) {
   check_plot(p);
   Context& ctx = Context::instance();
   ImFont* font = ctx.font();
@@ -376,7 +376,6 @@ PanelPlan plan_panel(const Plot& p, PixelRect box, int panel, float min_left = 0
     P.texts.push_back({P.legend_pos, "legend", false, false, TextBox::Legend,
                        PixelRect{P.legend_pos.x, P.legend_pos.y, P.legend_w, P.legend_h}});
   }
-  (void)panel;
   return P;
 }
 
@@ -516,13 +515,13 @@ std::vector<PanelPlan> plan_figure(const Figure& f) {
   auto box = [&](std::size_t k) { return PixelRect{0, std::round(ph * k), static_cast<float>(f.w), std::round(ph)}; };
   float left = 0, right = 0;  // first pass: each panel's own margins; second: the widest for all
   for (std::size_t k = 0; k < f.panels.size(); ++k) {
-    const PanelPlan p = plan_panel(f.panels[k], box(k), static_cast<int>(k));
+    const PanelPlan p = plan_panel(f.panels[k], box(k));
     left = std::max(left, p.left);
     right = std::max(right, p.right);
   }
   std::vector<PanelPlan> out;
   for (std::size_t k = 0; k < f.panels.size(); ++k)
-    out.push_back(plan_panel(f.panels[k], box(k), static_cast<int>(k), left, right));
+    out.push_back(plan_panel(f.panels[k], box(k), left, right));
   return out;
 }
 

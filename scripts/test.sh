@@ -5,7 +5,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh --with-optional
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+# Under CI (the CI runner sets CI=true) a new compiler warning fails the build; elsewhere warnings
+# stay warnings, so a user's other compiler version is not blocked by them.
+werror=OFF
+if [[ -n "${CI:-}" ]]; then werror=ON; fi
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DJE_WERROR="$werror" >/dev/null
 cmake --build build -j"$(nproc)"
 cd build
 label=()

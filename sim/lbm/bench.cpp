@@ -44,15 +44,13 @@ double stream_triad_bandwidth_gbs(int threads, std::size_t elements) {
     for (long long i = 0; i < ln; ++i) pa[i] = pb[i] + 3.0 * pc[i];
     best = std::min(best, now_s() - t0);
   }
-  volatile double sink = pa[n / 2];
-  (void)sink;
+  [[maybe_unused]] volatile double sink = pa[n / 2];  // keeps the timed stores observable
   return 24.0 * double(n) / best * 1e-9;
 }
 
-double stream_triad_nt_bandwidth_gbs(int threads, std::size_t elements) {
+double stream_triad_nt_bandwidth_gbs([[maybe_unused]] int threads, [[maybe_unused]] std::size_t elements) {
 #if !defined(__SSE2__)
-  (void)threads, (void)elements;
-  return 0;
+  return 0;  // no streaming stores on this target
 #else
   const std::size_t n = (elements + 7) / 8 * 8;  // whole 64-byte lines
   auto alloc = [&] { return static_cast<double*>(std::aligned_alloc(64, n * sizeof(double))); };
@@ -94,8 +92,7 @@ double stream_triad_nt_bandwidth_gbs(int threads, std::size_t elements) {
     }
     best = std::min(best, now_s() - t0);
   }
-  volatile double sink = pa[n / 2];
-  (void)sink;
+  [[maybe_unused]] volatile double sink = pa[n / 2];  // keeps the timed stores observable
   std::free(pa);
   std::free(pb);
   std::free(pc);

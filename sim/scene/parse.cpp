@@ -703,7 +703,7 @@ double InletSpec::peak_at(double t) const {
 
 SceneSpec parse_scene_text(const std::string& text, const std::string& name,
                            const std::vector<std::string>& overrides) {
-  Ctx ctx{name, {}};
+  Ctx ctx{name, {}, {}};
   toml::table root;
   try {
     root = toml::parse(text, name);

@@ -222,7 +222,8 @@ void Analysis::surface(const std::vector<double>& x, const std::vector<double>& 
   tables_.insert_or_assign(std::string("surface_grains_") + what, g);
   out["surface_grains"] = surf.surface_ids.size();
   out["prominent_ids"] = prominent;
-  io::Json px = io::Json::array();
+  std::vector<double> px;
+  px.reserve(prominent.size());
   for (auto id : prominent) px.push_back((x[id] - axis) / H);
   out["prominent_x_over_H"] = px;
   out["mean_surface_m"] = surf.mean_elevation;

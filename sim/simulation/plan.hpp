@@ -30,7 +30,6 @@ class StepPlan {
 
   // Runs every stage once (sub-cycle blocks n times), timing each.
   void run_step() {
-    using clock = std::chrono::steady_clock;
     for (std::size_t i = 0; i < stages_.size();) {
       if (stages_[i].repeat_block == 0) {
         time_stage(stages_[i]);
@@ -43,7 +42,6 @@ class StepPlan {
         for (std::size_t s = i; s < j; ++s) time_stage(stages_[s]);
       i = j;
     }
-    (void)sizeof(clock);
   }
 
   std::vector<std::string> names() const {

@@ -1,5 +1,5 @@
 // Simulation: builds State + StepPlan from the scene's effects and runs it.
-// [SECTION] Fluid part (templated on precision)  [SECTION] Build  [SECTION] Step
+// [SECTION] Build  [SECTION] Step (the fluid part, templated on precision: fluid_part.hpp)
 // [SECTION] Observers (fields, view, series)      [SECTION] Results
 #include "sim/simulation/simulation.hpp"
 
@@ -9,224 +9,25 @@
 #include <numbers>
 
 #include "sim/coupling/body_force.hpp"
-#include "sim/coupling/coupled_step.hpp"
-#include "sim/coupling/static_fill.hpp"
-#include "sim/coupling/geometry.hpp"
 #include "sim/dem/dem_solver.hpp"
 #include "sim/dem/time_step.hpp"
-#include "sim/lbm/boundary.hpp"
-#include "sim/lbm/collision.hpp"
-#include "sim/lbm/fields.hpp"
 #include "sim/lbm/guard.hpp"
 #include "sim/probe/steady.hpp"
 #include "sim/simulation/analysis.hpp"
+#include "sim/simulation/fluid_part.hpp"
 
 namespace je::sim {
 
 using scene::Effect;
 
-// ---------------------------------------------------------------------------------------
-// [SECTION] Fluid part: lattice, domain boundary, fixed-disk links and moving-grain links.
-// One virtual call per stage per step (never per cell): the precision is decided once.
-// ---------------------------------------------------------------------------------------
-struct FluidBase {
-  virtual ~FluidBase() = default;
-  virtual void boundary_static(double t) = 0;
-  virtual void fixed_links() = 0;
-  virtual void update_fixed_forces() = 0;
-  virtual void grain_links(dem::Disks& d) = 0;
-  virtual void stream_collide() = 0;
-  virtual void update_solid_map(const dem::Disks& d) = 0;
-  virtual lbm::GuardReport guard() const = 0;
-  virtual void fields(FluidFields& out, const LatticeScale& s) const = 0;
-  virtual double mass() const = 0;
-  virtual double flux_row(int y) const = 0;
-  virtual double flux_column(int x) const = 0;
-  virtual std::size_t bytes_lattice() const = 0;
-  virtual std::size_t bytes_boundary() const = 0;
-  virtual std::size_t bytes_coupling() const = 0;
-  virtual const std::uint8_t* flags() const = 0;
-  virtual int nx() const = 0;
-  virtual int ny() const = 0;
-  std::vector<double> fixed_fx, fixed_fy;  // SI per unit depth, momentum exchange on fixed disks
-  std::vector<std::string> warnings;
-};
-
-template <class T>
-struct FluidPart final : FluidBase {
-  lbm::Lattice<T> lat;
-  lbm::CollisionParams cp;
-  lbm::StreamCollideFn<T> kernel = nullptr;
-  lbm::DomainBoundary<T> boundary;
-  bool periodic_x = false, periodic_y = false;
-  std::vector<scene::InletSpec> inlets;
-  std::vector<double> inlet_lu;
-  LatticeScale scale;
-  // coupling (allocated only with obstacles / coupling)
-  std::unique_ptr<coupling::CoupledStepper<T>> stepper;
-  std::unique_ptr<coupling::StaticFill<T>> fixed_fill;  // only with obstacles
-  coupling::BodyMotion fixed_motion, grain_motion;
-  coupling::BodyForces fixed_forces, grain_forces;
-  std::unique_ptr<coupling::MovingGrains<T>> grains;
-  double hydraulic = 0.8;
-
-  FluidPart(const scene::SceneSpec& s, const units::Preflight& p, const DiskSet& fixed,
-            const dem::Disks* moving)
-      : lat(p.nx, p.ny), scale(p.scale) {
-    cp.model = s.fluid.collision == scene::Collision::Bgk   ? lbm::Collision::Bgk
-               : s.fluid.collision == scene::Collision::Trt ? lbm::Collision::Trt
-                                                            : lbm::Collision::Mrt;
-    cp.tau = p.tau;
-    cp.trt_lambda = s.fluid.trt_magic;
-    cp.s_e = s.fluid.s_e;
-    cp.s_eps = s.fluid.s_eps;
-    cp.s_q = s.fluid.s_q;
-    cp.magic_sq = s.fluid.mrt_magic_sq;
-    cp.force_x = scale.to_lattice_acceleration(s.fluid.body_force.x);
-    cp.force_y = scale.to_lattice_acceleration(s.fluid.body_force.y);
-    kernel = lbm::pick_stream_collide<T>(cp);  // decide once
-    hydraulic = s.grains.hydraulic_radius_factor;
-
-    auto kind = [](scene::SideKind k) {
-      return k == scene::SideKind::Wall     ? lbm::SideKind::Wall
-             : k == scene::SideKind::Outlet ? lbm::SideKind::Outlet
-                                            : lbm::SideKind::Periodic;
-    };
-    lbm::SideSpec sides;
-    sides.left = kind(s.sides[0]);
-    sides.right = kind(s.sides[1]);
-    sides.bottom = kind(s.sides[2]);
-    sides.top = kind(s.sides[3]);
-    periodic_x = s.sides[0] == scene::SideKind::Periodic;
-    periodic_y = s.sides[2] == scene::SideKind::Periodic;
-    std::vector<lbm::InletSpec> lin;
-    for (auto& in : s.inlets) {
-      lbm::InletSpec l;
-      l.side = int(in.side);
-      l.start = scale.to_lattice_length(in.center - in.width / 2);
-      l.end = scale.to_lattice_length(in.center + in.width / 2);
-      l.profile = in.profile == scene::Profile::Uniform ? lbm::Profile::Uniform : lbm::Profile::Poiseuille;
-      lin.push_back(l);
-    }
-    inlets = s.inlets;
-    inlet_lu.assign(inlets.size(), 0.0);
-
-    coupling::Grid grid{p.nx, p.ny, periodic_x, periodic_y};
-    const coupling::WallScheme wall =
-        s.coupling.wall == scene::WallScheme::Simple ? coupling::WallScheme::Simple : coupling::WallScheme::Bouzidi;
-    // the general per-body fill: moving grains only (fixed disks use StaticFill below)
-    if (s.has(Effect::Coupling)) stepper = std::make_unique<coupling::CoupledStepper<T>>(wall);
-    if (s.has(Effect::Obstacles) && fixed.size()) {
-      DiskView v;
-      v.n = fixed.size();
-      v.x = fixed.x.data();
-      v.y = fixed.y.data();
-      v.r = fixed.rh.data();  // already the hydraulic radius where it applies
-      fixed_motion.assign(v, scale, 1.0);
-      // links built once, compiled into per-direction streams (static_fill.hpp), then dropped
-      const coupling::LinkSet links = coupling::build_fixed_disks(grid, lat.flags(), fixed_motion, &warnings);
-      fixed_fill = std::make_unique<coupling::StaticFill<T>>(links, fixed_motion, wall);
-      fixed_forces.resize(fixed.size());
-      fixed_fx.assign(fixed.size(), 0);
-      fixed_fy.assign(fixed.size(), 0);
-    }
-    boundary.build(p.nx, p.ny, sides, lin, lat.flags());
-    lbm::init_equilibrium(lat, 1.0, scale.to_lattice_velocity(s.fluid.initial_velocity), 0.0);
-    if (s.has(Effect::Coupling) && moving) {
-      coupling::MovingGrainsOptions opt;
-      opt.max_cells_per_step = s.coupling.max_cell_fraction;
-      opt.scale = scale;  // the guard's message converts lattice speeds to m/s with it
-      for (auto& in : s.inlets) {
-        double a = scale.to_lattice_length(in.center - in.width / 2), b = scale.to_lattice_length(in.center + in.width / 2);
-        double nxl = p.nx, nyl = p.ny;
-        switch (in.side) {
-          case scene::Side::Top: opt.inlets.push_back({a, nyl, b, nyl}); break;
-          case scene::Side::Bottom: opt.inlets.push_back({a, 0, b, 0}); break;
-          case scene::Side::Left: opt.inlets.push_back({0, a, 0, b}); break;
-          case scene::Side::Right: opt.inlets.push_back({nxl, a, nxl, b}); break;
-        }
-      }
-      grains = std::make_unique<coupling::MovingGrains<T>>(grid, opt);
-      grain_motion.assign(moving->view(), scale, hydraulic);
-      grains->initialise(lat, grain_motion);
-      grain_forces.resize(moving->size());
-    }
-  }
-
-  void boundary_static(double t) override {
-    for (std::size_t k = 0; k < inlets.size(); ++k) inlet_lu[k] = scale.to_lattice_velocity(inlets[k].peak_at(t));
-    if (periodic_x || periodic_y) lbm::wrap_periodic(lat, periodic_x, periodic_y);
-    boundary.apply(lat, inlet_lu);
-  }
-  void fixed_links() override { fixed_fill->fill(lat); }
-  // Momentum exchange on the fixed disks from the current populations, on request only (series,
-  // results, tests): nothing in the step reads it. Read-only on the lattice.
-  void update_fixed_forces() override {
-    if (!fixed_fill) return;
-    fixed_fill->forces(lat, fixed_forces);
-    for (std::size_t i = 0; i < fixed_forces.size(); ++i) {
-      fixed_fx[i] = scale.force_si(fixed_forces.fx[i]);
-      fixed_fy[i] = scale.force_si(fixed_forces.fy[i]);
-    }
-  }
-  void grain_links(dem::Disks& d) override {
-    grain_forces.zero();
-    stepper->links(lat, *grains, grain_motion, grain_forces);
-    grain_forces.write_si(d.loads(), scale);
-  }
-  void stream_collide() override {
-    kernel(lat, cp);
-    lat.swap();
-  }
-  void update_solid_map(const dem::Disks& d) override {
-    grain_motion.assign(d.view(), scale, hydraulic);
-    stepper->update_solid_map(lat, *grains, grain_motion);
-  }
-  lbm::GuardReport guard() const override { return lbm::check(lat, lbm::kGuardMachLimit); }
-  void fields(FluidFields& out, const LatticeScale& s) const override {
-    const int nx = lat.nx(), ny = lat.ny();
-    const std::size_t n = std::size_t(nx) * ny;
-    std::vector<float> rho(n);
-    out.nx = nx;
-    out.ny = ny;
-    out.dx = s.dx;
-    out.ux.assign(n, 0);
-    out.uy.assign(n, 0);
-    lbm::macroscopic(lat, cp, rho.data(), out.ux.data(), out.uy.data());
-    out.vorticity.assign(n, 0);
-    lbm::vorticity(nx, ny, lat.flags(), out.ux.data(), out.uy.data(), out.vorticity.data());
-    std::vector<float> sxx(n), sxy(n);
-    lbm::deviatoric_stress(lat, cp, sxx.data(), sxy.data());
-    out.speed.resize(n);
-    out.pressure.resize(n);
-    out.shear.resize(n);
-    const float vel = float(s.dx / s.dt), inv_t = float(1 / s.dt), st = float(s.stress_si(1.0));
-    for (std::size_t i = 0; i < n; ++i) {
-      float ux = out.ux[i] * vel, uy = out.uy[i] * vel;
-      out.ux[i] = ux;
-      out.uy[i] = uy;
-      out.speed[i] = std::sqrt(ux * ux + uy * uy);
-      out.pressure[i] = float(s.pressure_si(rho[i]));
-      out.vorticity[i] *= inv_t;
-      // largest in-plane shear stress of the deviatoric stress (2D: syy = -sxx)
-      out.shear[i] = st * std::sqrt(sxx[i] * sxx[i] + sxy[i] * sxy[i]);
-    }
-  }
-  double mass() const override { return lbm::total_mass(lat); }
-  double flux_row(int y) const override { return lbm::mass_flux_row(lat, cp, y); }
-  double flux_column(int x) const override { return lbm::mass_flux_column(lat, cp, x); }
-  std::size_t bytes_lattice() const override { return lat.bytes_allocated(); }
-  std::size_t bytes_boundary() const override { return boundary.bytes_allocated(); }
-  std::size_t bytes_coupling() const override {
-    std::size_t b = (fixed_fill ? fixed_fill->bytes_allocated() : 0) + fixed_motion.bytes_allocated() + fixed_forces.bytes_allocated() +
-                    grain_motion.bytes_allocated() + grain_forces.bytes_allocated();
-    if (grains) b += grains->bytes_allocated();
-    return b;
-  }
-  const std::uint8_t* flags() const override { return lat.flags(); }
-  int nx() const override { return lat.nx(); }
-  int ny() const override { return lat.ny(); }
-};
+namespace {
+// A stage is in the plan when every effect it needs is declared by the scene.
+bool called_for(const StageInfo& st, const scene::SceneSpec& s) {
+  for (auto e : st.needs)
+    if (!s.has(e)) return false;
+  return true;
+}
+}  // namespace
 
 // ---------------------------------------------------------------------------------------
 struct Simulation::Impl {
@@ -351,10 +152,7 @@ Simulation::Simulation(scene::SceneSpec spec) : spec_(std::move(spec)), impl_(st
   }
 
   if (fluid) {
-    if (s.fluid.precision == scene::Precision::Float)
-      I.fluid = std::make_unique<FluidPart<float>>(s, pre_, I.fixed, I.disks.get());
-    else
-      I.fluid = std::make_unique<FluidPart<double>>(s, pre_, I.fixed, I.disks.get());
+    I.fluid = make_fluid_part(s, pre_, I.fixed, I.disks.get());
     for (auto& w : I.fluid->warnings) I.warnings.push_back(w);
     dt_ = pre_.scale.dt;
   } else {
@@ -364,37 +162,45 @@ Simulation::Simulation(scene::SceneSpec spec) : spec_(std::move(spec)), impl_(st
   I.analysis = std::make_unique<Analysis>(s, pre_, I.fixed, I.settled_x, I.settled_y,
                                           I.disks ? I.disks->r : std::vector<double>{});
 
-  // ---- the plan: an explicit table (kStageTable), each stage with the effects it needs ----
+  // ---- the plan: walk stage_table() (order, needs, sub-cycle block) and take each stage's
+  // callable from one name -> callable map; a stage whose effects are not all declared is not
+  // in the plan (nothing allocated, nothing run). A table row without a callable, or a callable
+  // without a row, is a programming error caught here at the first build of any scene.
   Impl* ip = impl_.get();
-  auto add = [&](std::string name, std::vector<Effect> needs, std::function<void()> run, int block = 0) {
-    for (auto e : needs)
-      if (!s.has(e)) return;  // not called for: not in the plan, nothing allocated
-    plan_.add(Stage{std::move(name), std::move(needs), std::move(run), block});
+  const std::map<std::string, std::function<void()>> run = {
+      {"lbm.boundary", [this, ip] { ip->fluid->boundary_static(time_); }},
+      {"coupling.fixed_links", [ip] { ip->fluid->fixed_links(); }},
+      {"coupling.grain_links", [ip] { ip->fluid->grain_links(*ip->disks); }},
+      {"lbm.stream_collide", [ip] { ip->fluid->stream_collide(); }},
+      {"dem.body_force",
+       [ip] {
+         auto& d = *ip->disks;
+         for (std::size_t i = 0; i < d.size(); ++i) {
+           d.fx_ext[i] += ip->body_fx[i];
+           d.fy_ext[i] += ip->body_fy[i];
+         }
+       }},
+      {"dem.neighbours", [ip] { ip->dem->update_neighbours(); }},
+      {"dem.contacts", [ip] { ip->dem->compute_contacts(ip->dem_dt); }},
+      {"dem.integrate", [ip] { ip->dem->integrate(ip->dem_dt); }},
+      {"coupling.solid_map", [ip] { ip->fluid->update_solid_map(*ip->disks); }},
+      {"probe.onset",
+       [this, ip] {
+         if (ip->analysis->update_onset(time_ + dt_, ip->disks->x.data(), ip->disks->y.data(), inlet_velocity()) &&
+             spec_.onset.stop_at_onset)
+           ip->stopped = true;
+       }},
+      {"probe.guard",
+       [this, ip] {
+         if ((steps_ + 1) % ip->guard_every == 0) check_health();
+       }},
   };
-  for (auto& row : stage_table()) (void)row;  // the names and needs below are the table's
-  add("lbm.boundary", {Effect::Fluid}, [this, ip] { ip->fluid->boundary_static(time_); });
-  add("coupling.fixed_links", {Effect::Obstacles}, [ip] { ip->fluid->fixed_links(); });
-  add("coupling.grain_links", {Effect::Coupling}, [ip] { ip->fluid->grain_links(*ip->disks); });
-  add("lbm.stream_collide", {Effect::Fluid}, [ip] { ip->fluid->stream_collide(); });
-  add("dem.body_force", {Effect::Coupling, Effect::Gravity}, [ip] {
-    auto& d = *ip->disks;
-    for (std::size_t i = 0; i < d.size(); ++i) {
-      d.fx_ext[i] += ip->body_fx[i];
-      d.fy_ext[i] += ip->body_fy[i];
-    }
-  });
-  add("dem.neighbours", {Effect::Grains}, [ip] { ip->dem->update_neighbours(); }, 1);
-  add("dem.contacts", {Effect::Grains}, [ip] { ip->dem->compute_contacts(ip->dem_dt); }, 1);
-  add("dem.integrate", {Effect::Grains}, [ip] { ip->dem->integrate(ip->dem_dt); }, 1);
-  add("coupling.solid_map", {Effect::Coupling}, [ip] { ip->fluid->update_solid_map(*ip->disks); });
-  add("probe.onset", {Effect::Grains}, [this, ip] {
-    if (ip->analysis->update_onset(time_ + dt_, ip->disks->x.data(), ip->disks->y.data(), inlet_velocity()) &&
-        spec_.onset.stop_at_onset)
-      ip->stopped = true;
-  });
-  add("probe.guard", {}, [this, ip] {
-    if ((steps_ + 1) % ip->guard_every == 0) check_health();
-  });
+  ensure(run.size() == stage_table().size(), "Simulation: stage table and stage callables differ in number");
+  for (const StageInfo& row : stage_table()) {
+    const auto it = run.find(row.name);
+    ensure(it != run.end(), "Simulation: a stage_table() row has no callable");
+    if (called_for(row, s)) plan_.add(Stage{row.name, row.needs, it->second, row.repeat_block});
+  }
   plan_.set_subcycles(fluid && grains ? std::max(1, pre_.subcycles) : 1);
   if (fluid && s.analysis.steady_tolerance > 0)
     I.steady = std::make_unique<probe::SteadyDetector>(s.analysis.steady_tolerance, s.analysis.steady_window);
@@ -421,11 +227,8 @@ const std::vector<StageInfo>& stage_table() {
 
 std::vector<std::string> planned_stages(const scene::SceneSpec& s) {
   std::vector<std::string> v;
-  for (auto& st : stage_table()) {
-    bool ok = true;
-    for (auto e : st.needs) ok = ok && s.has(e);
-    if (ok) v.push_back(st.name);
-  }
+  for (auto& st : stage_table())
+    if (called_for(st, s)) v.push_back(st.name);
   return v;
 }
 

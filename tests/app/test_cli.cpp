@@ -340,7 +340,7 @@ TEST_CASE("the coupling guard reports a grain's speed in m/s at the run's dx and
 }
 
 TEST_CASE("check's memory estimate is within 25 % of what a run allocates", "[integration]") {
-  for (const std::string scene : {kScenes + "jet_fixed_bed_ci.toml", box_scene("mem")}) {
+  for (const std::string& scene : {kScenes + "jet_fixed_bed_ci.toml", box_scene("mem")}) {
     std::string err;
     REQUIRE(run("check " + scene, &err) == 0);
     const auto k = err.find("memory estimate (lattice, fields, links, DEM)");

@@ -87,7 +87,7 @@ TEST_CASE("Cost model: calibration is written where the user's data lives and re
   setenv("XDG_DATA_HOME", d.c_str(), 1);
   CHECK(cost_model_path() == (d / "jeterosion" / "cost_model.json").string());
   std::string src;
-  (void)load_coefficients(2, &src);
+  load_coefficients(2, &src);
   CHECK(src.find("built-in") != std::string::npos);
   auto c = calibrate_cost_model(true);
   REQUIRE(fs::exists(cost_model_path()));

@@ -53,7 +53,7 @@ TEST_CASE("run figures of a short fixed-bed run: no overlapping text, one unit p
   sim::Simulation sim(spec);
   while (!sim.finished()) sim.step();
   sim.sample_series();
-  (void)sim.results();
+  sim.results();
   const auto figs = app::run_figures(sim, 0.5);
   std::set<std::string> names;
   for (auto& [name, f] : figs) {

@@ -89,8 +89,7 @@ TEST_CASE("Tradeoff: Richardson on a real LBM run (BGK Poiseuille, half-way wall
     auto spec = je::scene::parse_scene_text(poiseuille(ns[k]), "poiseuille.toml");
     je::sim::Simulation s(spec);
     while (!s.finished()) s.step();
-    auto res = s.results();
-    (void)res;
+    s.results();
     CHECK(s.time() < spec.duration * 0.9);  // the steady stop ended it, not the duration
     h[k] = 1.0 / ns[k];
     f[k] = s.steady_quantity();

@@ -132,8 +132,6 @@ TEST_CASE("study figure: long labels, wide legend, grouped error bars dodged", "
   // dodged: the three groups' markers at x = 3 land at different pixels, 12 px apart
   const Image img = render_figure(f);
   const PanelGeometry g = figure_layout(f)[0];
-  const int y = static_cast<int>(g.to_px_y(0.63));
-  (void)y;
   int hits = 0;
   for (int k = 0; k < 3; ++k) {
     const float x = g.to_px_x(3) + (k - 1) * 12.0f;
