@@ -17,7 +17,8 @@ option(JE_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(JE_WERROR "Treat compiler warnings as errors (scripts/test.sh turns it on under CI)" OFF)
 
 # -Wno-restrict: GCC 12 at -O3 reports false -Wrestrict overlaps inside libstdc++'s inlined
-# std::string operations (GCC bug 105329), not in our code.
+# std::string copies (GCC bug 105329; seen in sim/scene/parse.cpp as a memcpy "accessing
+# 9223372036854775810 or more bytes"), not in our code.
 add_compile_options(-Wall -Wextra -Wno-restrict)
 if(JE_WERROR)
   add_compile_options(-Werror)
