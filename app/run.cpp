@@ -193,7 +193,7 @@ struct FrameWriter {
   int index = 0;
   double seconds = 0, png_seconds = 0;
 
-  render::ColourRange physical_range(const scene::SceneSpec& s, const std::string& f, const sim::Simulation& sim) {
+  render::ColourRange physical_range(const scene::SceneSpec& s, const std::string& f, const sim::Simulation&) {
     double u = 0, b = s.dx * 10;
     for (auto& in : s.inlets) {
       u = std::max(u, in.max_over(s.duration));
@@ -322,7 +322,7 @@ io::Json scene_echo(const scene::SceneSpec& s) {
   return j;
 }
 
-io::Json plan_json(const sim::StepPlan& plan, double wall) {
+io::Json plan_json(const sim::StepPlan& plan) {
   io::Json a = io::Json::array();
   double total = plan.total_seconds();
   for (auto& st : plan.stages()) {
@@ -337,7 +337,6 @@ io::Json plan_json(const sim::StepPlan& plan, double wall) {
     e["share"] = total > 0 ? st.seconds / total : 0.0;
     a.push_back(e);
   }
-  (void)wall;
   return a;
 }
 
@@ -819,7 +818,7 @@ int run_main(const RunOptions& o) {
     for (auto& n : build_notes(*sim)) notes.push_back(n);
     summary["notes"] = notes;
   }
-  summary["plan"] = plan_json(sim->plan(), wall);
+  summary["plan"] = plan_json(sim->plan());
   summary["subcycles"] = sim->plan().subcycles();
   io::Json timing = io::Json::object();
   timing["wall_s"] = wall;
