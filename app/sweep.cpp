@@ -455,6 +455,8 @@ struct SignalGuard {  // SIGINT/SIGTERM set g_stop for the sweep's lifetime, the
   }
 };
 
+}  // namespace
+
 // Environment of a case: ours, minus MPI launcher variables (a case is a plain process, the
 // same under mpirun as locally), with OMP_NUM_THREADS fixed.
 std::vector<std::string> child_environment(int threads) {
@@ -497,7 +499,7 @@ pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const 
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
     execve(exe.c_str(), argv.data(), envp.data());
-    const char msg[] = "jeterosion sweep: exec of the case binary failed\n";
+    const char msg[] = "jeterosion: exec of the case binary failed\n";
     if (write(2, msg, sizeof msg - 1) < 0) {
       // stderr is gone: nothing left to tell, the exit code 127 still reports the failure
     }
@@ -505,6 +507,8 @@ pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const 
   }
   return pid;
 }
+
+namespace {
 
 // ---------------------------------------------------------------------------------------
 // [SECTION] Scheduler

@@ -20,6 +20,8 @@
 // 3 (instability), are kept; every other case is (re)run from a clean folder.
 // Cost of the driver itself: one fork/exec per case and a CSV rewrite per finished case
 // (microseconds against runs of seconds to hours).
+#include <sys/types.h>
+
 #include <map>
 #include <string>
 #include <vector>
@@ -101,6 +103,12 @@ CsvTable read_csv(const std::string& path);  // empty table if missing
 void write_csv_atomic(const std::string& path, const CsvTable& t);
 
 // True when a finished case need not run again (status ok, or failed with exit 2 or 3).
+// Child processes of a study or a tradeoff ladder. child_environment: ours, minus MPI launcher
+// variables, with OMP_NUM_THREADS = threads. spawn: fork + exec with stdin from /dev/null,
+// stdout and stderr to log_path, default SIGINT/SIGTERM, and the child killed when we die.
+std::vector<std::string> child_environment(int threads);
+pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const std::vector<std::string>& env,
+            const std::string& log_path);
 bool case_is_final(const std::string& status, int exit_code);
 
 }  // namespace je::app

@@ -89,35 +89,9 @@ struct Child {
   std::size_t variant = 0;
 };
 
+// The study runner's child process (app/sweep.hpp): the cases die with the ladder.
 pid_t spawn_case(const std::string& exe, const std::vector<std::string>& args, int threads, const std::string& log) {
-  std::vector<std::string> env;
-  for (char** e = environ; *e; ++e)
-    if (std::strncmp(*e, "OMP_NUM_THREADS=", 16) != 0) env.emplace_back(*e);
-  env.push_back("OMP_NUM_THREADS=" + std::to_string(threads));
-  std::vector<char*> argv, envp;
-  argv.push_back(const_cast<char*>(exe.c_str()));
-  for (auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  for (auto& e : env) envp.push_back(const_cast<char*>(e.c_str()));
-  envp.push_back(nullptr);
-  const pid_t parent = getpid();
-  std::fflush(nullptr);
-  pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
-  if (pid == 0) {
-    prctl(PR_SET_PDEATHSIG, SIGKILL);  // the cases die with the ladder
-    if (getppid() != parent) _exit(137);
-    int in = open("/dev/null", O_RDONLY);
-    if (in >= 0) dup2(in, 0);
-    int lg = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (lg >= 0) {
-      dup2(lg, 1);
-      dup2(lg, 2);
-    }
-    execve(exe.c_str(), argv.data(), envp.data());
-    _exit(127);
-  }
-  return pid;
+  return spawn(exe, args, child_environment(threads), log);
 }
 
 }  // namespace

@@ -31,6 +31,44 @@ inline double bounce(T* const* src, const Link& l, long off, double cu) {
   }
 }
 
+// Wen et al. 2014 momentum exchange of one body, summed link by link:
+// dF = (c_i - u_w) f*_i - (c_ibar - u_w) f_ibar, less the reference-pressure part 2 w_i rho0 c_i
+// (zero summed over a closed surface; see wall_fill.hpp). With local_ref, rho0 becomes the body's
+// own mean wall density: sum (f*_i + f_ibar), sum 2 w_i, sum 2 w_i c_i and its moment are kept.
+// One definition for the general fill and the compiled grain fill (same operations, same bits).
+struct WenExchange {
+  double fx = 0, fy = 0, tz = 0;
+  double sum_f = 0, sum_w = 0, cwx = 0, cwy = 0, cwt = 0;
+  void add(int q, double fi, double fb, double rx, double ry, double uwx, double uwy, bool local_ref) {
+    const double ex = kCx[q], ey = kCy[q];
+    const double w2 = 2.0 * kW[q];
+    const double fsum = fi + fb - w2;
+    const double dfx = ex * fsum - uwx * (fi - fb);
+    const double dfy = ey * fsum - uwy * (fi - fb);
+    fx += dfx;
+    fy += dfy;
+    tz += rx * dfy - ry * dfx;
+    if (local_ref) {
+      sum_f += fsum;
+      sum_w += w2;
+      cwx += w2 * ex;
+      cwy += w2 * ey;
+      cwt += w2 * (rx * ey - ry * ex);
+    }
+  }
+  void store(BodyForces& out, long b, bool local_ref) {
+    if (local_ref && sum_w > 0) {  // reference rho0 -> the body's mean wall density
+      const double drho = sum_f / sum_w;
+      fx -= drho * cwx;
+      fy -= drho * cwy;
+      tz -= drho * cwt;
+    }
+    out.fx[b] = fx;
+    out.fy[b] = fy;
+    out.tz[b] = tz;
+  }
+};
+
 template <Kind K, class T>
 void fill(lbm::Lattice<T>& lat, const LinkSet& ls, const BodyMotion& m, BodyForces& out) {
   const Grid& g = ls.grid;
@@ -47,10 +85,7 @@ void fill(lbm::Lattice<T>& lat, const LinkSet& ls, const BodyMotion& m, BodyForc
 #pragma omp parallel for schedule(dynamic, 8) if (ls.size() > 4096)
   for (long b = 0; b < nb; ++b) {
     const double X = m.x[b], Y = m.y[b], U = m.ux[b], V = m.uy[b], W = m.omega[b];
-    double fx = 0, fy = 0, tz = 0;
-    // For the body's own reference density: sum (f*_i + f_ibar), sum 2 w_i, sum 2 w_i c_i and
-    // its moment (wall_fill.hpp, reference pressure).
-    double sum_f = 0, sum_w = 0, cwx = 0, cwy = 0, cwt = 0;
+    WenExchange ex_b;
     for (std::uint32_t k = ls.body_begin[b]; k < ls.body_begin[b + 1]; ++k) {
       const Link& l = ls.links[k];
       const int q = l.q;
@@ -63,33 +98,9 @@ void fill(lbm::Lattice<T>& lat, const LinkSet& ls, const BodyMotion& m, BodyForc
       const double fi = src[q][l.cell];
       const T val = T(bounce<K>(src, l, off[q], cu));
       src[kOpp[q]][l.cell + off[q]] = val;
-      // Wen 2014: dF = (c_i - u_w) f*_i - (c_ibar - u_w) f_ibar, less the reference-pressure
-      // part 2 w_i rho0 c_i (zero summed over a closed surface; see wall_fill.hpp).
-      const double fb = double(val);
-      const double w2 = 2.0 * kW[q];
-      const double fsum = fi + fb - w2;
-      const double dfx = ex * fsum - uwx * (fi - fb);
-      const double dfy = ey * fsum - uwy * (fi - fb);
-      fx += dfx;
-      fy += dfy;
-      tz += rx * dfy - ry * dfx;
-      if (local_ref) {
-        sum_f += fsum;
-        sum_w += w2;
-        cwx += w2 * ex;
-        cwy += w2 * ey;
-        cwt += w2 * (rx * ey - ry * ex);
-      }
+      ex_b.add(q, fi, double(val), rx, ry, uwx, uwy, local_ref);
     }
-    if (local_ref && sum_w > 0) {  // reference rho0 -> the body's mean wall density
-      const double drho = sum_f / sum_w;
-      fx -= drho * cwx;
-      fy -= drho * cwy;
-      tz -= drho * cwt;
-    }
-    out.fx[b] = fx;
-    out.fy[b] = fy;
-    out.tz[b] = tz;
+    ex_b.store(out, b, local_ref);
   }
 }
 
@@ -110,8 +121,7 @@ void fill_grains(lbm::Lattice<T>& lat, const Grid& g, const std::vector<std::vec
 #pragma omp parallel for schedule(dynamic, 16) if (n_links > 4096)
   for (long b = 0; b < nb; ++b) {
     const double X = m.x[b], Y = m.y[b], U = m.ux[b], V = m.uy[b], W = m.omega[b];
-    double fx = 0, fy = 0, tz = 0;
-    double sum_f = 0, sum_w = 0, cwx = 0, cwy = 0, cwt = 0;  // as in fill() above
+    WenExchange ex_b;  // moving grains: always the local reference density (link.hpp)
     const GrainLink* L = gl[b].data();
     const std::size_t n = gl[b].size();
     if (b + kAhead < nb) {  // prefetch (see above)
@@ -146,30 +156,9 @@ void fill_grains(lbm::Lattice<T>& lat, const Grid& g, const std::vector<std::vec
       }
       const T tv = T(val);
       src[kOpp[q]][l.cell + off[q]] = tv;
-      // Wen 2014 less the reference-pressure share (as in fill() above)
-      const double fb = double(tv);
-      const double w2 = 2.0 * kW[q];
-      const double fsum = fi + fb - w2;
-      const double dfx = ex * fsum - uwx * (fi - fb);
-      const double dfy = ey * fsum - uwy * (fi - fb);
-      fx += dfx;
-      fy += dfy;
-      tz += rx * dfy - ry * dfx;
-      sum_f += fsum;
-      sum_w += w2;
-      cwx += w2 * ex;
-      cwy += w2 * ey;
-      cwt += w2 * (rx * ey - ry * ex);
+      ex_b.add(q, fi, double(tv), rx, ry, uwx, uwy, true);
     }
-    if (sum_w > 0) {  // moving grains: always the local reference density (link.hpp)
-      const double drho = sum_f / sum_w;
-      fx -= drho * cwx;
-      fy -= drho * cwy;
-      tz -= drho * cwt;
-    }
-    out.fx[b] = fx;
-    out.fy[b] = fy;
-    out.tz[b] = tz;
+    ex_b.store(out, b, true);
   }
 }
 
