@@ -33,4 +33,13 @@ int subcycles(double dt_lbm, double dt_dem_max, int cap) {
   return n >= cap ? cap : static_cast<int>(n);
 }
 
+double damped_stability_bound(const ContactParams& p, double m_star) {
+  const double z = p.damping_ratio;
+  return 2.0 / std::sqrt(p.kn / m_star) * (std::sqrt(1.0 + z * z) - z);
+}
+
+double product_dt(double contact_time, const ContactParams& p, double m_star, double steps_per_contact) {
+  return std::min(contact_time / steps_per_contact, 0.5 * damped_stability_bound(p, m_star));
+}
+
 }  // namespace je::dem

@@ -24,4 +24,18 @@ double recommended_dt(const ContactParams& p, double m_star);   // t_c/50
 // whether that is acceptable: compare with stability_bound). Throws InputError for bad input.
 int subcycles(double dt_lbm, double dt_dem_max, int cap);
 
+// The step the product uses (sim/units/preflight.cpp), one rule for preflight and the tests:
+//   dt = min(t_c / steps_per_contact, 0.5 dt_crit),
+// t_c the contact duration preflight quotes (pi / (omega0 sqrt(1 - zeta_tb^2)) with the
+// textbook zeta_tb(e) < 1), dt_crit = 2 (sqrt(1 + zeta^2) - zeta) / omega0 the explicit bound of
+// symplectic Euler with the damping force at the old velocity, for the zeta the solver runs
+// (the clamped law's, contact_params.hpp: e = 1e-4 is zeta = 50). The bound: eigenvalues of the
+// step matrix, trace 2 - h^2 w0^2 - 2 zeta w0 h, determinant 1 - 2 zeta w0 h; |trace| <= 1 + det
+// gives it (~1/(zeta omega0) for zeta >> 1). Why the cap: t_c/50 alone is 0.19/omega0 at
+// e = 1e-4, ten times above the bound 0.02/omega0 (measured: overlap 0.8 R, the DEM guard;
+// tests/dem/test_dem_stability.cpp), and t_c/5 (dt_safety = 5, the smallest a scene may set) is
+// above it from e ~ 0.1 down. For e >= 0.003 at 50 steps per contact the cap is not reached.
+double damped_stability_bound(const ContactParams& p, double m_star);
+double product_dt(double contact_time, const ContactParams& p, double m_star, double steps_per_contact);
+
 }  // namespace je::dem

@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <numbers>
 #include <sstream>
 
+#include "sim/dem/contact_params.hpp"
+#include "sim/dem/time_step.hpp"
 #include "sim/lbm/guard.hpp"
 
 namespace je::units {
@@ -21,6 +24,10 @@ double max_grid_reynolds(Collision c) {
     // tau 0.515 fails at grid Re 12 (the velocity inlet where it meets the wall drifts and
     // diverges when the odd moments relax slowly), runs at 10 (free_jet_ci lattice, 0.4 s;
     // docs/stability.md). BGK and MRT with s_q = 1.9 run that case to grid Re 20.
+    // Acceptance rule (docs/stability.md, the map over tau 0.502 - 0.6, Mach to 0.3, free jet,
+    // fixed and moving bed): at most 1/1.2 of the smallest grid Re at which a case failed
+    // (TRT, magic MRT: 12 -> 10), no higher than the largest measured stable in every kind
+    // (BGK and MRT s_q 1.9: stable to 260 on the reduced domains, 20 on the full lattice).
     case Collision::Trt: return 10.0;
     case Collision::Mrt: return 60.0;
   }
@@ -50,6 +57,14 @@ GrainRange grain_range(const scene::SceneSpec& s) {
 }
 
 namespace {
+// Measurement only (scripts/stability_map.sh): with JETEROSION_STABILITY_MAP=1 in the
+// environment the Mach and grid-Reynolds refusals become warnings, so that the map can measure
+// what happens beyond the acceptance region (the runtime guard still stops a run at local
+// Mach 0.35 or at a non-finite population). Off unless that variable is exactly "1".
+bool measuring_map() {
+  const char* v = std::getenv("JETEROSION_STABILITY_MAP");
+  return v && std::string(v) == "1";
+}
 std::string fmt(double v, int prec = 4) {
   char b[64];
   std::snprintf(b, sizeof b, "%.*g", prec, v);
@@ -187,9 +202,14 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
                        "tau = " + fmt(p.tau, 6) + " <= 0.5: the lattice viscosity is not positive. Lower "
                        "fluid.lattice_speed to at most " + fmt_down(c_max) + " m/s (tau = 0.51) or raise fluid.viscosity");
     }
+    const bool map = measuring_map();
+    auto refuse = [&](const char* key, const std::string& msg) {
+      if (!map) throw InputError(f, key, msg);
+      p.warnings.push_back(std::string("JETEROSION_STABILITY_MAP=1, not refused: ") + key + ": " + msg);
+    };
     if (p.mach > kMaxMach) {
       double c_min = p.u_max * std::sqrt(3.0) / 0.1;
-      throw InputError(f, "fluid.lattice_speed",
+      refuse("fluid.lattice_speed",
                        "Mach number " + fmt(p.mach, 3) + " of " + p.u_max_source + " (" + fmt(p.u_max, 3) +
                            " m/s at fluid.lattice_speed = " + fmt(fl.lattice_speed, 4) + " m/s) is above the limit " +
                            fmt(kMaxMach, 3) + " (the runtime guard stops a run at local Mach " +
@@ -204,7 +224,7 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
       std::string alt = fl.collision != Collision::Mrt ? " or use fluid.collision = \"mrt\" (limit " +
                                                              fmt(max_grid_reynolds(Collision::Mrt), 3) + ")"
                                                        : "";
-      throw InputError(f, "domain.dx",
+      refuse("domain.dx",
                        "grid Reynolds number u dx / nu = " + fmt(p.re_grid, 3) + " (tau = " + fmt(p.tau, 5) +
                            ") exceeds the stability limit " + fmt(re_lim, 3) + " of " +
                            scene::name_of(fl.collision) + ": refine domain.dx to at most " + fmt_down(dx_max) + " m" + alt);
@@ -292,13 +312,18 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
     const auto& ct = s.grains.contact;
     const double m_min = s.grains.density * std::numbers::pi * radii.rmin * radii.rmin;  // kg/m
     const double m_star = m_min / 2;
-    double zeta;
+    double zeta;  // textbook zeta(e) (< 1 for every e): sets the quoted contact time t_c
     if (ct.eta_n)
       zeta = *ct.eta_n / (2 * std::sqrt(ct.kn * m_star));
     else {
       double le = std::log(ct.restitution);
       zeta = -le / std::sqrt(std::numbers::pi * std::numbers::pi + le * le);
     }
+    // the damping ratio the solver runs (sim/simulation: eta_n as given, or the clamped law's
+    // zeta for the restitution, dem/contact_params.hpp): sets the explicit stability bound
+    dem::ContactParams law;
+    law.kn = ct.kn;
+    law.damping_ratio = ct.eta_n ? zeta : dem::damping_ratio_for_restitution(ct.restitution);
     if (zeta >= 1)
       throw InputError(f, "grains.eta_n", "normal damping is overcritical (zeta = " + fmt(zeta, 3) +
                                               "): contacts never rebound; lower grains.eta_n below " +
@@ -320,6 +345,34 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
                              fmt_up(2 * s.grains.density * phi * s.grains.bed_height * g / 0.05) +
                              " N/m per m (5 % of R) or lower grains.bed_height");
     }
+    if (fluid && s.has(Effect::Coupling))
+      for (std::size_t i = 0; i < s.grains.list.size(); ++i) {
+        // A grain caged by the domain: the fluid the lattice sees around its hydraulic disk is
+        // thinner than kMinCageClearanceCells cells across in both directions, so the displaced
+        // fluid can only slip through a layer the lattice does not resolve, and the grain's
+        // added mass exceeds its own. The explicit coupling (the fluid force of one step moves
+        // the grain in the next) then amplifies round-off into spurious motion. Measured (dx =
+        // 4.6e-4 m, MRT, tau 0.533, rho_s/rho_f = 2.63, R = 2 dx, R_h = 1.6 dx, no contact ever):
+        // in a closed 5 x 5-cell box (clearance 1.8 cells) the kinetic energy grows by ~1e5 per
+        // 0.1 s from 1e-30 until the guard stops it at 0.6 s; in a 6 x 6-cell box (2.8 cells),
+        // a 5 x 20-cell channel, or with R = 1.5 dx it decays. Not the DEM step (halving dt
+        // grows it faster; the grain never touches a wall) nor the grain's size in cells.
+        const auto& g = s.grains.list[i];
+        const double dh = 2 * g.radius * s.grains.hydraulic_radius_factor;
+        const double cx = (s.lx - dh) / s.dx, cy = (s.ly - dh) / s.dx;
+        if (cx < kMinCageClearanceCells && cy < kMinCageClearanceCells)
+          throw InputError(f, "domain.size",
+                           "[[grain]] " + std::to_string(i) + " (hydraulic diameter " + fmt(dh, 3) + " m = " +
+                               fmt(dh / s.dx, 3) + " cells) nearly fills the " + fmt(s.lx / s.dx, 3) + " x " +
+                               fmt(s.ly / s.dx, 3) + "-cell domain: the fluid around it is at most " +
+                               fmt(std::max(cx, cy), 3) + " cells across (< " + fmt(kMinCageClearanceCells, 3) +
+                               "), too thin for the lattice, and the explicit grain-fluid coupling then gains energy "
+                               "from nothing. Enlarge domain.size to at least " +
+                               fmt_up(dh + kMinCageClearanceCells * s.dx) + " m in one direction or lower the grain's "
+                               "radius to at most " +
+                               fmt_down((std::max(s.lx, s.ly) - kMinCageClearanceCells * s.dx) /
+                                        (2 * s.grains.hydraulic_radius_factor)) + " m");
+      }
     if (fluid && s.has(Effect::Coupling) && s.grains.density < s.fluid.density)
       p.warnings.push_back("grains.density = " + fmt(s.grains.density, 4) + " kg/m^3 is below fluid.density = " +
                            fmt(s.fluid.density, 4) + " kg/m^3: the grains are lighter than the fluid; the explicit "
@@ -327,8 +380,8 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
                            "(added-mass instability), whatever the lattice speed");
     const double omega0 = std::sqrt(ct.kn / m_star);
     p.dem_contact_time = std::numbers::pi / (omega0 * std::sqrt(1 - zeta * zeta));
-    p.dem_stability_dt = 2 / omega0 * (std::sqrt(1 + zeta * zeta) - zeta);  // damped oscillator, explicit
-    double dt_target = p.dem_contact_time / s.grains.dt_safety;
+    p.dem_stability_dt = dem::damped_stability_bound(law, m_star);  // damped oscillator, explicit
+    double dt_target = dem::product_dt(p.dem_contact_time, law, m_star, s.grains.dt_safety);
     if (fluid && s.has(Effect::Coupling)) {
       p.subcycles = int(std::floor(p.scale.dt / dt_target)) + 1;
       if (p.subcycles > s.coupling.max_subcycles) {

@@ -43,6 +43,10 @@ inline constexpr double kMinCellsPerHydraulicDiameter = 1.4142135623730951;
 // Below this many cells per hydraulic diameter the under-resolution is a warning; from it up to
 // 10 cells a note (the 4-cell target the refusal's fix names; the shipped scenes use 4.2 and 8.35).
 inline constexpr double kWarnCellsPerHydraulicDiameter = 4;
+// A coupled grain whose hydraulic disk leaves less fluid than this many cells across to the
+// domain's sides in both directions is refused (preflight.cpp: measured unstable at 1.8 cells,
+// stable at 2.8; the limit sits between).
+inline constexpr double kMinCageClearanceCells = 2.5;
 
 struct MemoryEstimate {  // bytes, estimated from the scene before anything is allocated
   double lattice = 0, fields = 0, coupling = 0, dem = 0;
