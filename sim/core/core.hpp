@@ -18,6 +18,7 @@ struct Vec2 {
   constexpr double dot(Vec2 o) const { return x * o.x + y * o.y; }
   constexpr double cross(Vec2 o) const { return x * o.y - y * o.x; }
   double norm() const { return std::sqrt(x * x + y * y); }
+  constexpr bool operator==(const Vec2&) const = default;
 };
 
 // Thrown for bad input (scene files, overrides, CLI): the app maps it to exit code 2.

@@ -53,6 +53,8 @@ class EffectSet {
     return s;
   }
 
+  bool operator==(const EffectSet&) const = default;
+
  private:
   std::bitset<kEffectCount> bits_;
 };

@@ -33,16 +33,19 @@ struct InletSpec {
   // a linear ramp after ramp_start (paper Section 4.2: 0.45 m/s + 0.02 m/s^2 t).
   double peak_at(double t) const;
   double max_over(double duration) const { return peak_at(duration) > velocity ? peak_at(duration) : velocity; }
+  bool operator==(const InletSpec&) const = default;
 };
 
 struct ObstacleSpec {
   Vec2 center;    // m
   double radius;  // m
+  bool operator==(const ObstacleSpec&) const = default;
 };
 
 struct GrainSpec {  // an explicit [[grain]] entry
   Vec2 center, velocity;
   double radius = 0, angular_velocity = 0;
+  bool operator==(const GrainSpec&) const = default;
 };
 
 struct FluidSpec {
@@ -56,6 +59,7 @@ struct FluidSpec {
   bool mrt_magic_sq = false;    // s_q = 8(2 - s_nu)/(8 - s_nu)
   Vec2 body_force;              // m/s^2 uniform acceleration of the fluid (Guo forcing)
   double initial_velocity = 0;  // m/s, uniform x velocity at t = 0 (tests, Galilean checks)
+  bool operator==(const FluidSpec&) const = default;
 };
 
 struct ContactSpec {
@@ -67,6 +71,7 @@ struct ContactSpec {
   double friction = 0.3;          // Coulomb mu
   double rolling_friction = 0;    // mu_omega (needs effect rolling_friction)
   double rolling_viscosity = 0;   // k_omega
+  bool operator==(const ContactSpec&) const = default;
 };
 
 struct GrainsSpec {
@@ -84,12 +89,14 @@ struct GrainsSpec {
   // Outlet sides hold the grains like the mould of the test rig (a DEM wall the fluid does not
   // see); false lets grains leave through them (they are then reported as having left).
   bool contain_at_outlets = true;
+  bool operator==(const GrainsSpec&) const = default;
 };
 
 struct CouplingSpec {
   WallScheme wall = WallScheme::Bouzidi;
   int max_subcycles = 2;               // paper: 2
   double max_cell_fraction = 0.5;      // guard: grain displacement per LBM step / dx
+  bool operator==(const CouplingSpec&) const = default;
 };
 
 struct OutputSpec {
@@ -104,6 +111,7 @@ struct OutputSpec {
   std::string grain_colour = "displacement";  // displacement | speed | hydraulic_force | none
   std::string theme = "dark";                 // dark (screen) | light (print)
   std::vector<std::uint32_t> track;     // grain ids for trajectories (empty: all if <= 20)
+  bool operator==(const OutputSpec&) const = default;
 };
 
 struct OnsetSpec {
@@ -114,6 +122,7 @@ struct OnsetSpec {
   // Grains whose centre lies closer than this to the left or right side are no candidates
   // (m; < 0: one mean grain diameter). The truncated domain's sides are not the test's soil.
   double edge_margin = -1;
+  bool operator==(const OnsetSpec&) const = default;
 };
 
 struct AnalysisSpec {
@@ -127,6 +136,7 @@ struct AnalysisSpec {
   // over the last steady_window seconds. 0 = off: the run lasts scene.duration.
   double steady_tolerance = 0;
   double steady_window = 0;         // s
+  bool operator==(const AnalysisSpec&) const = default;
 };
 
 struct SceneSpec {
@@ -154,6 +164,7 @@ struct SceneSpec {
   std::map<std::string, std::string> locations;
 
   bool has(Effect e) const { return effects.has(e); }
+  bool operator==(const SceneSpec&) const = default;
 };
 
 const char* name_of(Collision c);
