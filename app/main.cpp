@@ -13,6 +13,7 @@
 #include "app/run.hpp"
 #include "app/sweep.hpp"
 #include "sim/core/core.hpp"
+#include "sim/scene/keys.hpp"
 
 static const char* kExitCodes =
     "Exit codes: 0 done; 1 internal error; 2 bad input or refused by preflight (nothing written); "
@@ -124,6 +125,9 @@ int main(int argc, char** argv) {
   t->add_flag("--force", tr.force, "replace an existing output folder");
   t->add_flag("--quick", tr.quick, "3 levels instead of 4");
 
+  auto* ky = app.add_subcommand("keys", "Print the scene-file key reference (Markdown; README.md's \"Scene keys\" is "
+                                       "this output, and tests/scene checks that they agree)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -142,6 +146,10 @@ int main(int argc, char** argv) {
       return je::app::sweep_main(sw);
     }
     if (*t) return je::app::tradeoff_main(tr);
+    if (*ky) {
+      std::fputs(je::scene::key_reference_markdown().c_str(), stdout);
+      return 0;
+    }
   } catch (const je::InputError& e) {
     je::app::print_input_error(e);
     return je::app::kBadInput;

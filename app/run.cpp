@@ -29,6 +29,7 @@
 #include "sim/io/snapshot.hpp"
 #include "sim/io/vtk.hpp"
 #include "sim/scene/parse.hpp"
+#include "sim/scene/write.hpp"
 #include "sim/simulation/simulation.hpp"
 
 namespace fs = std::filesystem;
@@ -596,6 +597,7 @@ int run_main(const RunOptions& o) {
       for (const char* ph : {sim::kPhaseBedGeneration, sim::kPhaseSettling})
         if (what.rfind(ph, 0) == 0) phase = ph;
       prepare_out(out, o.force, o.scene);
+      io::write_file_atomic(out + "/scene.toml", scene::write_scene(spec));  // the resolved scene
       std::fprintf(stderr, "error: numerical instability during %s\n", what.c_str());
       io::Json summary = io::Json::object();
       summary["jeterosion_version"] = JE_VERSION;
@@ -627,6 +629,7 @@ int run_main(const RunOptions& o) {
       for (auto& w : run_warnings(*sim)) std::fprintf(stderr, "  warning: %s\n", w.c_str());  // preflight's and the build's
     }
     prepare_out(out, o.force, o.scene);
+    io::write_file_atomic(out + "/scene.toml", scene::write_scene(spec));  // the resolved scene: `run` it again
   } catch (const InputError& e) {
     // a check below the scene parser (dem/, coupling/) knows the key but not the file: name it
     print_input_error(e.where.empty() ? InputError(o.scene, e.key, e.what()) : e);

@@ -29,6 +29,16 @@ struct InputError : std::runtime_error {
       : std::runtime_error(msg), where(std::move(where_)), key(std::move(key_)) {}
 };
 
+// Thrown by a module below the scene layer (lbm/, dem/, coupling/) for a parameter of its own
+// interface ("tau", "mrt.s_e", "inlet[2].segment"): it names that parameter, not a scene key.
+// The scene layer (scene::located) maps it to the scene key the parameter comes from and its
+// file:line; unmapped, it still reads "lbm.tau: ..." and exits 2 like any InputError.
+struct DomainError : InputError {
+  std::string module, parameter;
+  DomainError(std::string module_, std::string parameter_, const std::string& msg)
+      : InputError("", module_ + "." + parameter_, msg), module(std::move(module_)), parameter(std::move(parameter_)) {}
+};
+
 // Thrown when a run becomes numerically unstable: the app maps it to exit code 3.
 struct InstabilityError : std::runtime_error {
   using std::runtime_error::runtime_error;

@@ -23,7 +23,7 @@ namespace {
 
 void check(const BedSpec& s) {
   auto need = [](bool ok, const char* key, const char* msg) {
-    if (!ok) throw InputError("", std::string("bed.") + key, msg);
+    if (!ok) throw DomainError("dem", std::string("bed.") + key, msg);
   };
   need(s.mean_diameter > 0, "mean_diameter", "mean diameter must be > 0");
   need(s.polydispersity >= 1, "polydispersity", "polydispersity D_max/D_min must be >= 1");

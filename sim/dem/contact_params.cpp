@@ -15,7 +15,7 @@ constexpr double kZetaMax = 50.0;  // e(50) = 1.0e-4
 void validate(const ContactParams& p, const char* key) {
   const std::string k(key);
   auto need = [&](bool ok, const char* sub, const char* msg) {
-    if (!ok) throw InputError("", k + "." + sub, msg);
+    if (!ok) throw DomainError("dem", k + "." + sub, msg);
   };
   need(p.kn > 0, "kn", "normal stiffness must be > 0 (N/m per m of depth)");
   need(p.damping_ratio >= 0 && p.damping_ratio <= kZetaMax, "damping_ratio",
@@ -50,7 +50,7 @@ double restitution_for_damping_ratio(double zeta) {
 
 double damping_ratio_for_restitution(double e) {
   if (!(e >= 1e-4 && e <= 1.0))
-    throw InputError("", "grains.restitution", "restitution must be in [1e-4, 1]");
+    throw DomainError("dem", "restitution", "restitution must be in [1e-4, 1]");
   double lo = 0, hi = kZetaMax;  // e(zeta) decreases monotonically
   for (int it = 0; it < 80; ++it) {
     const double mid = 0.5 * (lo + hi);
@@ -60,7 +60,7 @@ double damping_ratio_for_restitution(double e) {
 }
 
 double kelvin_voigt_damping_ratio(double e) {
-  if (!(e > 0 && e <= 1.0)) throw InputError("", "grains.restitution", "restitution must be in (0, 1]");
+  if (!(e > 0 && e <= 1.0)) throw DomainError("dem", "restitution", "restitution must be in (0, 1]");
   const double l = std::log(e);
   return -l / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);
 }

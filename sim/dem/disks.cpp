@@ -8,8 +8,8 @@
 namespace je::dem {
 
 std::size_t Disks::add(double px, double py, double pr, double density, std::int32_t mat) {
-  if (!(pr > 0)) throw InputError("", "grains.radius", "disk radius must be > 0");
-  if (!(density > 0)) throw InputError("", "grains.density", "grain density must be > 0");
+  if (!(pr > 0)) throw DomainError("dem", "radius", "disk radius must be > 0");
+  if (!(density > 0)) throw DomainError("dem", "density", "grain density must be > 0");
   const double m = density * std::numbers::pi * pr * pr;  // kg per metre of depth
   x.push_back(px);
   y.push_back(py);

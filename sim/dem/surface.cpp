@@ -8,8 +8,8 @@
 namespace je::dem {
 
 Surface detect_surface(const DiskView& d, const SurfaceSpec& spec) {
-  if (!(spec.x_end > spec.x_begin)) throw InputError("", "surface.x_end", "x_end must exceed x_begin");
-  if (!(spec.mean_diameter > 0)) throw InputError("", "surface.mean_diameter", "must be > 0");
+  if (!(spec.x_end > spec.x_begin)) throw DomainError("dem", "surface.x_end", "x_end must exceed x_begin");
+  if (!(spec.mean_diameter > 0)) throw DomainError("dem", "surface.mean_diameter", "must be > 0");
   const double h = spec.sample_dx > 0 ? spec.sample_dx : spec.mean_diameter / 15.0;
   const long ns = static_cast<long>(std::floor((spec.x_end - spec.x_begin) / h)) + 1;
   Surface s;

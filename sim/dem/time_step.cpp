@@ -28,7 +28,7 @@ double recommended_dt(const ContactParams& p, double m_star) {
 
 int subcycles(double dt_lbm, double dt_dem_max, int cap) {
   if (!(dt_lbm > 0) || !(dt_dem_max > 0) || cap < 1)
-    throw InputError("", "grains.subcycles", "subcycles needs dt_lbm > 0, dt_dem_max > 0, cap >= 1");
+    throw DomainError("dem", "subcycles", "subcycles needs dt_lbm > 0, dt_dem_max > 0, cap >= 1");
   const double n = std::floor(dt_lbm / dt_dem_max) + 1.0;
   return n >= cap ? cap : static_cast<int>(n);
 }

@@ -35,29 +35,29 @@ void DomainBoundary<T>::build(int nx, int ny, const SideSpec& sides,
   nx_ = nx;
   ny_ = ny;
   if ((sides.left == SideKind::Periodic) != (sides.right == SideKind::Periodic))
-    throw InputError("", "fluid.boundary", "left and right must both be periodic or neither");
+    throw DomainError("lbm", "sides.x", "left and right must both be periodic or neither");
   if ((sides.bottom == SideKind::Periodic) != (sides.top == SideKind::Periodic))
-    throw InputError("", "fluid.boundary", "bottom and top must both be periodic or neither");
+    throw DomainError("lbm", "sides.y", "bottom and top must both be periodic or neither");
   periodic_x_ = sides.left == SideKind::Periodic;
   periodic_y_ = sides.bottom == SideKind::Periodic;
   for (std::size_t k = 0; k < inlets.size(); ++k) {
     const InletSpec& in = inlets[k];
-    const std::string key = "fluid.inlet[" + std::to_string(k) + "]";
-    if (in.side < 0 || in.side > 3) throw InputError("", key + ".side", "side must be 0..3");
+    const std::string param = "inlet[" + std::to_string(k) + "]";
+    if (in.side < 0 || in.side > 3) throw DomainError("lbm", param + ".side", "side must be 0..3");
     if (kind_of(sides, in.side) == SideKind::Periodic)
-      throw InputError("", key + ".side", "an inlet cannot sit on a periodic side");
+      throw DomainError("lbm", param + ".side", "an inlet cannot sit on a periodic side");
     const double len = in.side < 2 ? ny : nx;
     if (!(in.start >= 0 && in.end <= len && in.start < in.end))
-      throw InputError("", key, "segment must satisfy 0 <= start < end <= side length");
+      throw DomainError("lbm", param + ".segment", "segment must satisfy 0 <= start < end <= side length");
   }
   n_inlets_ = inlets.size();
   kappa_ = sides.outlet_pressure_relaxation;
   if (!(kappa_ >= 0.0 && kappa_ <= 1.0))
-    throw InputError("", "fluid.outlet_pressure_relaxation", "must lie in [0, 1]");
+    throw DomainError("lbm", "outlet_pressure_relaxation", "must lie in [0, 1]");
   beta_in_ = sides.outlet_backflow_anchor;
   beta_out_ = sides.outlet_outflow_anchor;
   if (!(beta_in_ >= 0.0 && beta_out_ >= 0.0) || !std::isfinite(beta_in_) || !std::isfinite(beta_out_))
-    throw InputError("", "fluid.outlet_backflow_anchor", "outlet anchors must be finite and >= 0");
+    throw DomainError("lbm", "outlet_anchors", "outlet anchors must be finite and >= 0");
   walls_.clear();
   inlets_.clear();
   outlets_.clear();

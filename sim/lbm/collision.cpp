@@ -36,21 +36,21 @@ namespace {
 
 void validate(const CollisionParams& p) {
   if (!(p.tau > 0.5) || !std::isfinite(p.tau))
-    throw InputError("", "fluid.tau", "tau must be > 1/2 (nu = (tau - 1/2)/3 > 0), got " +
+    throw DomainError("lbm", "tau", "tau must be > 1/2 (nu = (tau - 1/2)/3 > 0), got " +
                                           std::to_string(p.tau));
-  auto rate = [](double s, const char* key) {
+  auto rate = [](double s, const char* param) {
     if (!(s > 0.0 && s < 2.0))
-      throw InputError("", key, std::string("relaxation rate must lie in (0, 2), got ") +
+      throw DomainError("lbm", param, std::string("relaxation rate must lie in (0, 2), got ") +
                                     std::to_string(s));
   };
   if (p.model == Collision::Trt) {
-    if (!(p.trt_lambda > 0.0)) throw InputError("", "fluid.trt_lambda", "Lambda must be > 0");
-    rate(trt_omega_minus(p), "fluid.trt_lambda");
+    if (!(p.trt_lambda > 0.0)) throw DomainError("lbm", "trt.lambda", "Lambda must be > 0");
+    rate(trt_omega_minus(p), "trt.omega_minus");
   }
   if (p.model == Collision::Mrt) {
-    rate(p.s_e, "fluid.mrt.s_e");
-    rate(p.s_eps, "fluid.mrt.s_eps");
-    rate(mrt_s_q(p), "fluid.mrt.s_q");
+    rate(p.s_e, "mrt.s_e");
+    rate(p.s_eps, "mrt.s_eps");
+    rate(mrt_s_q(p), "mrt.s_q");
   }
 }
 
@@ -396,7 +396,7 @@ StreamCollideFn<T> pick(const CollisionParams& p) {
     case Collision::Trt: return pick_force<T, Collision::Trt, kStream>(forced);
     case Collision::Mrt: return pick_force<T, Collision::Mrt, kStream>(forced);
   }
-  throw InputError("", "fluid.collision", "unknown collision model");
+  throw DomainError("lbm", "collision", "unknown collision model");
 }
 
 }  // namespace

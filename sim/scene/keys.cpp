@@ -172,12 +172,12 @@ std::vector<Key> build_table() {
   return {
       // [scene]
       K("scene", "name", T::String, "", "names the output folder out/NAME", JE_FIELD(s.name)).required().check(check_name),
-      K("scene", "effects", T::Strings, "list of effects", "what the scene simulates: fluid, obstacles, grains, gravity, rolling_friction, coupling",
+      K("scene", "effects", T::Strings, "list of effects", "what the scene simulates, from fluid, obstacles, grains, gravity, rolling_friction, coupling",
         Access{set_effects, get_effects}).required().check(check_effects),
       K("scene", "duration", T::Number, "s", "simulated time", JE_FIELD(s.duration)).required().positive(),
       K("scene", "seed", T::Integer, "", "random seed (bed generation)", JE_FIELD(s.seed)).def(std::int64_t{1}).range(0, double(INT64_MAX)),
       // [domain]
-      K("domain", "size", T::Vec2, "m", "[Lx, Ly]; snapped to whole cells",
+      K("domain", "size", T::Vec2, "m", "[Lx, Ly]; snapped to whole cells (noted by `check`)",
         Access{[](SceneSpec& s, std::size_t, const Value& v) { s.lx = std::get<Vec2>(v).x; s.ly = std::get<Vec2>(v).y; },
                [](const SceneSpec& s, std::size_t) { return std::optional<Value>(Vec2{s.lx, s.ly}); }})
           .required().check(check_size),
@@ -186,13 +186,13 @@ std::vector<Key> build_table() {
       K("fluid", "density", T::Number, "kg/m^3", "fluid density", JE_FIELD(s.fluid.density)).required().positive(),
       K("fluid", "viscosity", T::Number, "m^2/s", "kinematic viscosity", JE_FIELD(s.fluid.viscosity)).required().positive(),
       K("fluid", "collision", T::Choice, "", "collision operator", JE_FIELD(s.fluid.collision)).def(std::string("mrt")).choices({"bgk", "trt", "mrt"}),
-      K("fluid", "lattice_speed", T::Number, "m/s", "dx/dt; sets dt and the lattice Mach number", JE_FIELD(s.fluid.lattice_speed)).required().positive(),
+      K("fluid", "lattice_speed", T::Number, "m/s", "dt = dx / lattice_speed; sets the lattice Mach number", JE_FIELD(s.fluid.lattice_speed)).required().positive(),
       K("fluid", "precision", T::Choice, "", "population storage", JE_FIELD(s.fluid.precision)).def(std::string("double")).choices({"double", "float"}),
       K("fluid", "trt_magic", T::Number, "", "TRT magic parameter Lambda", JE_FIELD(s.fluid.trt_magic)).def(0.25).positive(),
       K("fluid", "s_e", T::Number, "", "MRT energy relaxation rate", JE_FIELD(s.fluid.s_e)).def(1.64).range(0, 2, true),
       K("fluid", "s_eps", T::Number, "", "MRT energy-square relaxation rate", JE_FIELD(s.fluid.s_eps)).def(1.54).range(0, 2, true),
       K("fluid", "s_q", T::Number, "", "MRT heat-flux relaxation rate", JE_FIELD(s.fluid.s_q)).def(1.9).range(0, 2, true),
-      K("fluid", "mrt_magic_sq", T::Boolean, "", "s_q = 8(2 - s_nu)/(8 - s_nu) instead of fluid.s_q", JE_FIELD(s.fluid.mrt_magic_sq)).def(false),
+      K("fluid", "mrt_magic_sq", T::Boolean, "", "s_q from s_nu, 8(2 - s_nu)/(8 - s_nu) (magic Lambda = 3/16), instead of fluid.s_q", JE_FIELD(s.fluid.mrt_magic_sq)).def(false),
       K("fluid", "body_force", T::Vec2, "m/s^2", "uniform acceleration of the fluid (Guo forcing)", JE_FIELD(s.fluid.body_force)).def(Vec2{}),
       K("fluid", "initial_velocity", T::Number, "m/s", "uniform x velocity at t = 0", JE_FIELD(s.fluid.initial_velocity)).def(0.0),
       // [boundary]
@@ -218,13 +218,13 @@ std::vector<Key> build_table() {
       // [grains]
       K("grains", "mean_diameter", T::Number, "m", "generated bed: mean diameter (0 = no generated bed)", JE_FIELD(s.grains.mean_diameter)).def(0.0).range(0, kInf),
       K("grains", "polydispersity", T::Number, "", "generated bed: Dmax/Dmin", JE_FIELD(s.grains.polydispersity)).def(1.0).range(1, 10),
-      K("grains", "bed_height", T::Number, "m", "generated bed: height", JE_FIELD(s.grains.bed_height)).def(0.0).range(0, kInf),
-      K("grains", "density", T::Number, "kg/m^3", "grain density", JE_FIELD(s.grains.density)).def(2650.0).positive(),
+      K("grains", "bed_height", T::Number, "m", "generated bed: height (>= D_max; the domain must be >= 4 D_max wide)", JE_FIELD(s.grains.bed_height)).def(0.0).range(0, kInf),
+      K("grains", "density", T::Number, "kg/m^3", "grain density (lighter than the fluid is warned)", JE_FIELD(s.grains.density)).def(2650.0).positive(),
       K("grains", "bed", T::String, "", "moving grains from a bed file (path relative to the scene)", JE_FIELD(s.grains.bed_file)).def(std::string()),
-      K("grains", "kn", T::Number, "N/m per m depth", "normal contact stiffness", JE_FIELD(s.grains.contact.kn)).def(1.1e5).positive(),
+      K("grains", "kn", T::Number, "N/m per m depth", "normal contact stiffness (too soft for the bed's weight is refused with the value to use)", JE_FIELD(s.grains.contact.kn)).def(1.1e5).positive(),
       K("grains", "ks", T::Number, "N s/m per m depth", "viscous tangential coefficient", JE_FIELD(s.grains.contact.ks)).def(1.1e5).range(0, kInf),
       K("grains", "kt", T::Number, "N/m per m depth", "tangential spring (0 = pure viscous law)", JE_FIELD(s.grains.contact.kt)).def(0.0).range(0, kInf),
-      K("grains", "eta_n", T::Number, "N s/m per m depth", "normal damping (instead of restitution)", JE_FIELD(s.grains.contact.eta_n)).optional().range(0, kInf),
+      K("grains", "eta_n", T::Number, "N s/m per m depth", "normal damping (instead of restitution)", JE_FIELD(s.grains.contact.eta_n)).optional().range(0, kInf).dyn(nullptr, "not set: restitution is used"),
       // e >= 1e-4: below it the damping ratio for e (dem/contact_params) exceeds 50, far overdamped
       K("grains", "restitution", T::Number, "", "normal restitution, used when eta_n is not given", JE_FIELD(s.grains.contact.restitution))
           .def(0.5).range(1e-4, 1)
@@ -243,9 +243,9 @@ std::vector<Key> build_table() {
       K("grains", "hydraulic_radius_factor", T::Number, "", "radius the fluid sees / contact radius", JE_FIELD(s.grains.hydraulic_radius_factor)).def(0.8).range(0, 1, true),
       K("grains", "dt_safety", T::Number, "steps per contact", "DEM steps per contact duration", JE_FIELD(s.grains.dt_safety)).def(50.0).range(5, 1e4),
       K("grains", "settle_time", T::Number, "s", "grains-only settling before the fluid starts", JE_FIELD(s.grains.settle_time)).def(0.0).range(0, kInf),
-      K("grains", "contain_at_outlets", T::Boolean, "", "outlet sides hold the grains (a DEM wall the fluid does not see)", JE_FIELD(s.grains.contain_at_outlets)).def(true),
+      K("grains", "contain_at_outlets", T::Boolean, "", "an outlet side holds the grains like the rig's mould while the fluid leaves", JE_FIELD(s.grains.contain_at_outlets)).def(true),
       // [[grain]]
-      K("grain", "center", T::Vec2, "m", "centre of an explicit grain", JE_FIELD(s.grains.list[i].center)).required(),
+      K("grain", "center", T::Vec2, "m", "centre of an explicit moving grain; two grains may overlap by at most 0.1 of the smaller radius", JE_FIELD(s.grains.list[i].center)).required(),
       K("grain", "radius", T::Number, "m", "its radius", JE_FIELD(s.grains.list[i].radius)).required().positive(),
       K("grain", "velocity", T::Vec2, "m/s", "initial velocity", JE_FIELD(s.grains.list[i].velocity)).def(Vec2{}),
       K("grain", "angular_velocity", T::Number, "rad/s", "initial angular velocity", JE_FIELD(s.grains.list[i].angular_velocity)).def(0.0),
@@ -257,14 +257,14 @@ std::vector<Key> build_table() {
       K("coupling", "max_cell_fraction", T::Number, "", "guard: grain displacement per LBM step / dx", JE_FIELD(s.coupling.max_cell_fraction)).def(0.5).range(0, 1, true),
       // [output]
       K("output", "every", T::Number, "s", "output interval (0 = only at the end)", JE_FIELD(s.output.every)).def(0.0).range(0, kInf),
-      K("output", "fields", T::Strings, "", "derived fields to compute", JE_FIELD(s.output.fields)).def(std::vector<std::string>{}).check(check_fields),
-      K("output", "frames", T::Strings, "", "fields to render as PNG frames (and hot_spots)", JE_FIELD(s.output.frames)).def(std::vector<std::string>{}).check(check_frames),
+      K("output", "fields", T::Strings, "", "derived fields to compute: speed, pressure, vorticity, shear, ux, uy", JE_FIELD(s.output.fields)).def(std::vector<std::string>{}).check(check_fields),
+      K("output", "frames", T::Strings, "", "fields to render as PNG frames, and hot_spots (each surface grain filled with its hydraulic force)", JE_FIELD(s.output.frames)).def(std::vector<std::string>{}).check(check_frames),
       K("output", "series", T::Strings, "", "named series: centreline profiles halfwidth energy trajectories surface grains mass inlet", JE_FIELD(s.output.series))
           .def(std::vector<std::string>{}).check(check_series),
       K("output", "snapshots", T::Boolean, "", "write state snapshots", JE_FIELD(s.output.snapshots)).def(false),
       K("output", "vtk", T::Boolean, "", "write VTK files", JE_FIELD(s.output.vtk)).def(false),
-      K("output", "frame_width", T::Integer, "px", "frame width", JE_FIELD(s.output.frame_width)).def(std::int64_t{1024}).range(64, 8192),
-      K("output", "frame_height", T::Integer, "px", "frame height", JE_FIELD(s.output.frame_height)).def(std::int64_t{768}).range(64, 8192),
+      K("output", "frame_width", T::Integer, "px", "maximum frame width (frames are cropped to their content)", JE_FIELD(s.output.frame_width)).def(std::int64_t{1024}).range(64, 8192),
+      K("output", "frame_height", T::Integer, "px", "maximum frame height", JE_FIELD(s.output.frame_height)).def(std::int64_t{768}).range(64, 8192),
       K("output", "arrows", T::Boolean, "", "velocity arrows on frames", JE_FIELD(s.output.arrows)).def(false),
       K("output", "track", T::Numbers, "", "grain ids for trajectories (empty: all if <= 20)",
         Access{[](SceneSpec& s, std::size_t, const Value& v) {
@@ -275,7 +275,7 @@ std::vector<Key> build_table() {
                  return std::optional<Value>(std::vector<double>(s.output.track.begin(), s.output.track.end()));
                }})
           .def(std::vector<double>{}).check(check_track),
-      K("output", "grain_colour", T::Choice, "", "grain colour on frames", JE_FIELD(s.output.grain_colour))
+      K("output", "grain_colour", T::Choice, "", "grain colour on frames, on one scale for the whole run", JE_FIELD(s.output.grain_colour))
           .def(std::string("displacement")).choices({"displacement", "speed", "hydraulic_force", "none"}),
       K("output", "theme", T::Choice, "", "dark (screen) or light (print)", JE_FIELD(s.output.theme)).def(std::string("dark")).choices({"dark", "light"}),
       // [onset]
@@ -284,7 +284,7 @@ std::vector<Key> build_table() {
       K("onset", "record", T::Integer, "", "number of first movers recorded", JE_FIELD(s.onset.record)).def(std::int64_t{5}).range(1, 1000),
       K("onset", "candidates", T::Choice, "", "surface: exposed grains only; all", JE_FIELD(s.onset.candidates)).def(std::string("surface")).choices({"surface", "all"}),
       K("onset", "edge_margin", T::Number, "m", "no candidates this close to the left/right sides", JE_FIELD(s.onset.edge_margin))
-          .optional().range(0, kInf)
+          .optional().range(0, kInf).dyn(nullptr, "one mean grain diameter")
           .getter([](const SceneSpec& s, std::size_t) { return s.onset.edge_margin >= 0 ? std::optional<Value>(s.onset.edge_margin) : std::nullopt; }),
       // [analysis]
       K("analysis", "kind", T::Choice, "", "jet analysis", JE_FIELD(s.analysis.kind)).def(std::string()).choices({"", "free_jet", "impinging_jet"}),
@@ -293,7 +293,7 @@ std::vector<Key> build_table() {
       K("analysis", "profile_heights", T::Numbers, "m", "heights below the nozzle for jet profiles", JE_FIELD(s.analysis.profile_heights)).def(std::vector<double>{}),
       K("analysis", "fit_from", T::Number, "m", "self-similar fit range start (0 = automatic)", JE_FIELD(s.analysis.fit_from)).def(0.0).range(0, kInf),
       K("analysis", "fit_to", T::Number, "m", "self-similar fit range end (0 = automatic)", JE_FIELD(s.analysis.fit_to)).def(0.0).range(0, kInf),
-      K("analysis", "steady_tolerance", T::Number, "relative", "steady-state stop tolerance (0 = off)", JE_FIELD(s.analysis.steady_tolerance)).def(0.0).range(0, 1),
+      K("analysis", "steady_tolerance", T::Number, "relative", "stop a fluid run once the watched quantity (drag on the obstacles, or the mean speed on the jet axis) changes by less than this over steady_window (0 = off)", JE_FIELD(s.analysis.steady_tolerance)).def(0.0).range(0, 1),
       K("analysis", "steady_window", T::Number, "s", "window of the steady-state stop", JE_FIELD(s.analysis.steady_window)).def(0.0).range(0, kInf),
   };
 }
@@ -308,20 +308,20 @@ const std::vector<Key>& key_table() {
 
 const std::vector<SectionInfo>& section_table() {
   static const std::vector<SectionInfo> t = {
-      {"scene", false, "always (required)", "name, effects, duration"},
-      {"domain", false, "always (required)", "the rectangle and the cell size"},
-      {"fluid", false, "effect fluid (required there)", "the fluid and the lattice Boltzmann model"},
-      {"boundary", false, "effect fluid or grains", "the four sides: wall, outlet or periodic"},
-      {"inlet", true, "effect fluid", "a nozzle: a segment of a wall side"},
-      {"obstacle", true, "effect obstacles", "a fixed disk"},
-      {"obstacles", false, "effect obstacles", "a fixed bed from a file"},
-      {"grains", false, "effect grains or obstacles", "bed generation and the contact law"},
-      {"grain", true, "effect grains", "an explicit moving grain"},
-      {"gravity", false, "effect gravity", "gravity (grains only)"},
-      {"coupling", false, "effect coupling or obstacles", "fluid-grain coupling"},
-      {"output", false, "always", "what the run writes"},
-      {"onset", false, "effect grains", "first-motion detection"},
-      {"analysis", false, "always", "jet analysis and the steady-state stop"},
+      {"scene", false, "required", "name, effects, duration"},
+      {"domain", false, "required", "the rectangle and the cell size"},
+      {"fluid", false, "with effect fluid, required there", "the fluid and the lattice Boltzmann model"},
+      {"boundary", false, "with effect fluid or grains", "the four sides: wall, outlet or periodic"},
+      {"inlet", true, "with effect fluid", "a nozzle: a segment of a wall side"},
+      {"obstacle", true, "with effect obstacles", "a fixed disk"},
+      {"obstacles", false, "with effect obstacles", "a fixed bed from a file"},
+      {"grains", false, "with effect grains or obstacles", "bed generation and the contact law"},
+      {"grain", true, "with effect grains", "an explicit moving grain"},
+      {"gravity", false, "with effect gravity", "gravity (grains only)"},
+      {"coupling", false, "with effect coupling or obstacles", "fluid-grain coupling"},
+      {"output", false, "optional", "what the run writes"},
+      {"onset", false, "with effect grains", "first-motion detection"},
+      {"analysis", false, "optional", "jet analysis and the steady-state stop"},
   };
   return t;
 }

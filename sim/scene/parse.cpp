@@ -325,6 +325,12 @@ std::string locate(const SceneSpec& s, const std::string& key) {
 }
 
 InputError located(const SceneSpec& s, const InputError& e) {
+  if (auto* d = dynamic_cast<const DomainError*>(&e)) {
+    const std::string key = scene_key_of(s, *d);
+    if (!key.empty())
+      return InputError(locate(s, key), key,
+                        std::string(d->what()) + " (" + d->module + " parameter " + d->parameter + ", set by " + key + ")");
+  }
   if (!e.where.empty() && e.where != s.file) return e;
   return InputError(locate(s, e.key), e.key, e.what());
 }

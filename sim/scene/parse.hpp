@@ -21,8 +21,12 @@ SceneSpec parse_scene_text(const std::string& text, const std::string& name,
 // section the first entry's ("inlet.width" -> "inlet[0].width"), else its section, else the file.
 std::string locate(const SceneSpec& s, const std::string& key);
 
-// The same InputError with `where` narrowed to the key's line when it only named the scene file.
+// The same InputError with `where` narrowed to the key's line when it only named the scene file;
+// a DomainError of a lower layer is named by the scene key it comes from (scene_key_of).
 InputError located(const SceneSpec& s, const InputError& e);
+
+// The scene key a lower layer's parameter is made from ("lbm" "mrt.s_e" -> "fluid.s_e"; "" if none).
+std::string scene_key_of(const SceneSpec& s, const DomainError& e);
 
 // Levenshtein nearest of `key` in `candidates` ("" if none is close).
 std::string nearest_key(const std::string& key, const std::vector<std::string>& candidates);
