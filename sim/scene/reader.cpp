@@ -248,16 +248,6 @@ Value Section::value_of(const Key& k, const toml::node& n) const {
   c_.fail(&n, K, "unknown key type");
 }
 
-std::string Section::string(const std::string& k, std::optional<std::string> def) const {
-  auto* n = node(k);
-  if (!n) {
-    if (!def) c_.fail(self_, key(k), "missing required value '" + key(k) + "'");
-    return *def;
-  }
-  if (!n->is_string()) c_.fail(n, key(k), "'" + key(k) + "' must be a string, got " + type_name(*n));
-  return n->value<std::string>().value();
-}
-
 // ---------------------------------------------------------------------------------------
 // [SECTION] Overrides: --set section.key=value (value is TOML; bare words are strings)
 // ---------------------------------------------------------------------------------------

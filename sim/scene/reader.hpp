@@ -37,7 +37,6 @@ class Section {
   void read_all(const std::string& table_section, SceneSpec& s, std::size_t entry = 0) const;
   // One key of the table.
   void read(const Key& k, SceneSpec& s, std::size_t entry) const;
-  std::string string(const std::string& k, std::optional<std::string> def) const;
   [[noreturn]] void fail(const std::string& k, const std::string& msg) const;
 
   static std::string join(const std::vector<std::string>& v);

@@ -1,5 +1,6 @@
 // Scene parsing: each bad-input class gives one InputError naming file:line and key.
 #include <catch2/catch.hpp>
+#include <tuple>
 
 #include "sim/scene/parse.hpp"
 
@@ -239,4 +240,34 @@ TEST_CASE("a key's line is kept for checks made after parsing (preflight)", "[un
   auto e = located(s, InputError("s.toml", "domain.dx", "refine"));
   CHECK(e.where == "s.toml:8");
   CHECK(std::string(e.what()) == "refine");
+}
+
+TEST_CASE("a lower layer's DomainError is named by the scene key it comes from, with its line", "[unit]") {
+  std::string f = kBase;  // the rate goes into [fluid], after lattice_speed (line 12)
+  f.insert(f.find("lattice_speed = 1.0\n") + 20, "s_e = 2.0\n");
+  auto s = parse_scene_text(f, "s.toml");
+  auto e = located(s, DomainError("lbm", "mrt.s_e", "relaxation rate must lie in (0, 2), got 2"));
+  CHECK(e.key == "fluid.s_e");
+  CHECK(e.where == "s.toml:13");
+  CHECK(std::string(e.what()).find("lbm parameter mrt.s_e") != std::string::npos);
+  // each lower-layer parameter and the key it maps to
+  const std::vector<std::tuple<const char*, const char*, const char*>> map = {
+      {"lbm", "tau", "fluid.viscosity"},           {"lbm", "trt.lambda", "fluid.trt_magic"},
+      {"lbm", "trt.omega_minus", "fluid.trt_magic"}, {"lbm", "mrt.s_eps", "fluid.s_eps"},
+      {"lbm", "mrt.s_q", "fluid.s_q"},             {"lbm", "sides.x", "boundary.left"},
+      {"lbm", "sides.y", "boundary.bottom"},       {"lbm", "inlet[0].side", "inlet[0].side"},
+      {"lbm", "inlet[0].segment", "inlet[0].width"}, {"coupling", "max_subcycles", "coupling.max_subcycles"},
+      {"coupling", "time_step", "fluid.lattice_speed"}, {"dem", "grains.contact.kn", "grains.kn"},
+      {"dem", "grains.contact.mu", "grains.friction"}, {"dem", "grains.contact.mu_roll", "grains.rolling_friction"},
+      {"dem", "grains.contact.damping_ratio", "grains.restitution"}, {"dem", "density", "grains.density"},
+      {"dem", "bed.mean_diameter", "grains.mean_diameter"}, {"dem", "subcycles", "coupling.max_subcycles"}};
+  for (auto& [mod, param, key] : map) {
+    INFO(mod << " " << param);
+    CHECK(scene_key_of(s, DomainError(mod, param, "x")) == key);
+  }
+  // the inlet's width line, not the file
+  CHECK(located(s, DomainError("lbm", "inlet[0].segment", "x")).where == "s.toml:20");
+  // magic s_q: the switch is the key to change
+  auto m = parse_scene_text(kBase, "s.toml", {"fluid.mrt_magic_sq=true"});
+  CHECK(scene_key_of(m, DomainError("lbm", "mrt.s_q", "x")) == "fluid.mrt_magic_sq");
 }
