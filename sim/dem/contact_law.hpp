@@ -1,7 +1,9 @@
 #pragma once
 // [SECTION] Contact law of the paper (Section 2.2), composed from independent parts:
 //   normal   NormalKelvinVoigt                     (always)
-//   shear    NoShear | ShearViscousCoulomb | ShearSpringViscousCoulomb   (optional)
+//   shear    NoShear | ShearViscousCoulomb | ShearSpringViscousCoulomb | ShearSpringCoulomb
+//            (optional; which one follows ContactParams::tangential, the reading of Table 1's
+//            k_s, and kt: docs/contact_law.md)
 //   rolling  NoRolling | RollingViscousCoulomb      (optional)
 // ContactLaw<Shear, Rolling> is picked ONCE per material (pick_contact_law) and visited once
 // per contact loop, so a scene without rolling friction compiles and runs no rolling code
@@ -102,7 +104,27 @@ struct ShearViscousCoulomb {
   }
 };
 
-// Spring + capped viscous + Coulomb (see the header comment). xi is stored per contact.
+namespace detail {
+// Cundall-Strack spring kt in parallel with a dashpot c, capped at Coulomb (shared by the two
+// spring laws below). xi is the elastic tangential elongation (m), one double per contact.
+inline void spring_dashpot_coulomb(double kt, double c_visc, double mu, const PairInput& c, double fn,
+                                   double dt, double vt, double tx, double ty, PairForce& out) {
+  double xi = c.xi + vt * dt;
+  double ft = -kt * xi - c_visc * vt;
+  const double lim = mu * fn;
+  if (std::abs(ft) > lim) {
+    ft = ft > 0 ? lim : -lim;
+    xi = -(ft + c_visc * vt) / kt;  // slip: the spring keeps what Coulomb allows
+  }
+  out.xi = fn > 0 ? xi : 0.0;  // a contact that lost its load forgets its history
+  out.fx += ft * tx;
+  out.fy += ft * ty;
+  out.tz_i += c.r_i * ft;
+  out.tz_j += c.r_j * ft;
+}
+}  // namespace detail
+
+// Viscous reading + spring kt in parallel (see the header comment). xi is stored per contact.
 struct ShearSpringViscousCoulomb {
   static void apply(const ContactParams& p, const PairInput& c, double fn, double dt,
                     PairForce& out) {
@@ -111,18 +133,27 @@ struct ShearSpringViscousCoulomb {
     const double inv_mt =
         c.inv_m_i + c.inv_m_j + c.r_i * c.r_i * c.inv_i_i + c.r_j * c.r_j * c.inv_i_j;
     const double visc = std::min(p.ks, 1.0 / (inv_mt * dt));  // N s/m, capped as above
-    double xi = c.xi + vt * dt;
-    double ft = -p.kt * xi - visc * vt;
-    const double lim = p.mu * fn;
-    if (std::abs(ft) > lim) {
-      ft = ft > 0 ? lim : -lim;
-      xi = -(ft + visc * vt) / p.kt;  // slip: the spring keeps what Coulomb allows
-    }
-    out.xi = fn > 0 ? xi : 0.0;  // a contact that lost its load forgets its history
-    out.fx += ft * tx;
-    out.fy += ft * ty;
-    out.tz_i += c.r_i * ft;
-    out.tz_j += c.r_j * ft;
+    detail::spring_dashpot_coulomb(p.kt, visc, p.mu, c, fn, dt, vt, tx, ty, out);
+  }
+};
+
+// SPRING READING of Table 1 (k_s = 1.1e5 "N/m": a tangential stiffness). Cundall & Strack
+// (1979, Geotechnique 29:47) spring of stiffness ks, capped at mu F_n, with a dashpot of the
+// normal contact's damping ratio on the tangential mode: c = 2 zeta sqrt(m_t ks) (the paper
+// gives no tangential damping; this choice makes a sticking contact's tangential oscillation,
+// frequency w_t = sqrt(ks/m_t) = sqrt(3 ks/m*) for two disks, decay like the normal one), capped
+// at m_t/dt like the viscous law. Stability: ks <= kn keeps w_t dt <= sqrt(3) w0 dt (0.11 at
+// dt = t_c/50; the bound is 2), checked by validate(). Cost: the viscous law's + 1 sqrt.
+struct ShearSpringCoulomb {
+  static void apply(const ContactParams& p, const PairInput& c, double fn, double dt,
+                    PairForce& out) {
+    const double tx = -c.ny, ty = c.nx;
+    const double vt = c.dvx * tx + c.dvy * ty + c.omega_i * c.r_i + c.omega_j * c.r_j;
+    const double inv_mt =
+        c.inv_m_i + c.inv_m_j + c.r_i * c.r_i * c.inv_i_i + c.r_j * c.r_j * c.inv_i_j;
+    const double m_t = 1.0 / inv_mt;
+    const double visc = std::min(2.0 * p.damping_ratio * std::sqrt(m_t * p.ks), m_t / dt);
+    detail::spring_dashpot_coulomb(p.ks, visc, p.mu, c, fn, dt, vt, tx, ty, out);
   }
 };
 
@@ -149,7 +180,8 @@ template <class Shear, class Rolling>
 struct ContactLaw {
   static constexpr bool kHasShear = !std::is_same_v<Shear, NoShear>;
   static constexpr bool kHasRolling = !std::is_same_v<Rolling, NoRolling>;
-  static constexpr bool kHasHistory = std::is_same_v<Shear, ShearSpringViscousCoulomb>;
+  static constexpr bool kHasHistory =
+      std::is_same_v<Shear, ShearSpringViscousCoulomb> || std::is_same_v<Shear, ShearSpringCoulomb>;
   // Full contact force for a touching pair (delta > 0).
   static PairForce evaluate(const ContactParams& p, const PairInput& c, double dt) {
     PairForce out;
@@ -168,13 +200,18 @@ using AnyContactLaw =
                  ContactLaw<NoShear, RollingViscousCoulomb>,
                  ContactLaw<ShearViscousCoulomb, RollingViscousCoulomb>,
                  ContactLaw<ShearSpringViscousCoulomb, NoRolling>,
-                 ContactLaw<ShearSpringViscousCoulomb, RollingViscousCoulomb>>;
+                 ContactLaw<ShearSpringViscousCoulomb, RollingViscousCoulomb>,
+                 ContactLaw<ShearSpringCoulomb, NoRolling>,
+                 ContactLaw<ShearSpringCoulomb, RollingViscousCoulomb>>;
 
 // Decide once: the composition follows has_shear / has_rolling (and a zero mu or mu_roll
-// drops the part, since it would produce no force).
+// drops the part, since it would produce no force), then the reading of ks (p.tangential).
 inline AnyContactLaw pick_contact_law(const ContactParams& p) {
   const bool shear = p.has_shear && p.mu > 0 && p.ks > 0;
   const bool roll = p.has_rolling && p.mu_roll > 0 && p.k_roll > 0;
+  if (shear && p.tangential == TangentialLaw::Spring)
+    return roll ? AnyContactLaw{ContactLaw<ShearSpringCoulomb, RollingViscousCoulomb>{}}
+                : AnyContactLaw{ContactLaw<ShearSpringCoulomb, NoRolling>{}};
   if (shear && p.kt > 0)
     return roll ? AnyContactLaw{ContactLaw<ShearSpringViscousCoulomb, RollingViscousCoulomb>{}}
                 : AnyContactLaw{ContactLaw<ShearSpringViscousCoulomb, NoRolling>{}};

@@ -22,6 +22,9 @@ void validate(const ContactParams& p, const char* key) {
        "damping ratio must be in [0, 50] (restitution in [1e-4, 1])");
   need(p.ks >= 0, "ks", "shear regularisation must be >= 0");
   need(p.kt >= 0, "kt", "tangential spring stiffness must be >= 0");
+  // Spring reading: w_t = sqrt(3 ks/m*) <= sqrt(3) w0 keeps the explicit step stable at dt <= t_c/5
+  need(p.tangential != TangentialLaw::Spring || p.ks <= p.kn, "ks",
+       "with the spring reading (tangential = spring) the tangential stiffness ks must be <= kn");
   need(p.mu >= 0, "mu", "friction coefficient must be >= 0");
   need(p.mu_roll >= 0, "mu_roll", "rolling friction coefficient must be >= 0");
   need(p.k_roll >= 0, "k_roll", "rolling regularisation must be >= 0");

@@ -15,12 +15,26 @@
 // kept for comparison with papers: it gives e_measured > e_set (e.g. 0.5 -> ~0.56).
 namespace je::dem {
 
+// The two readings of the paper's k_s (docs/contact_law.md). The paper's text calls k_s "the
+// viscous coefficient of shear regularization" of a viscous-regularised Coulomb law (Schaefer,
+// Dippel & Wolf 1996) and relies on "residual micro-slips" for static friction; its Table 1
+// lists k_s = 1.1e5 with the unit N/m of a stiffness.
+enum class TangentialLaw {
+  ViscousRegularised,  // the text: F_t = -min(ks |v_t|, mu F_n) sign(v_t), ks in N s/m per m;
+                       // kt > 0 adds a Cundall-Strack spring in parallel (static friction)
+  Spring,              // Table 1's unit: ks is the stiffness (N/m per m) of a Cundall-Strack
+                       // spring capped at mu F_n, dashpot of damping ratio zeta; kt unused
+};
+
 struct ContactParams {
   double kn = 1.1e5;            // normal stiffness, N/m per metre of depth (Table 1)
   double damping_ratio = 0.2;   // zeta (may exceed 1); eta_n = 2 zeta sqrt(m* kn) per pair,
                                 // so e is the same for every pair whatever its m*
-  double ks = 1.1e5;            // shear viscous regularisation, N s/m per m (Table 1 "k_s")
-  // Tangential spring (Cundall & Strack 1979), N/m per m; 0 = the paper's purely viscous law.
+  TangentialLaw tangential = TangentialLaw::ViscousRegularised;
+  double ks = 1.1e5;            // Table 1 "k_s": shear viscous regularisation, N s/m per m, or
+                                // with tangential = Spring the tangential stiffness, N/m per m
+  // Tangential spring added to the viscous reading (Cundall & Strack 1979), N/m per m; 0 = the
+  // paper's purely viscous law.
   // > 0 adds true static friction (no creep; see contact_law.hpp), docs/references.md §6 suggests
   // kt = kn/3 for disks. Costs one double of contact history per pair and per wall contact.
   double kt = 0;

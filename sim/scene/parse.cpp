@@ -490,7 +490,7 @@ SceneSpec build_spec(const toml::table& root, const Ctx& c) {
   auto gr = section(c, root, "grains");
   auto& g = s.grains;
   if (gr.present() || s.has(Effect::Obstacles)) {
-    gr.allow({"mean_diameter", "polydispersity", "bed_height", "density", "bed", "kn", "ks", "kt", "eta_n",
+    gr.allow({"mean_diameter", "polydispersity", "bed_height", "density", "bed", "kn", "ks", "kt", "tangential", "eta_n",
               "restitution", "friction", "rolling_friction", "rolling_viscosity", "hydraulic_radius_factor",
               "dt_safety", "settle_time", "contain_at_outlets"});
     g.mean_diameter = gr.number("mean_diameter", 0.0, 0.0, HUGE_VAL, "m");
@@ -502,6 +502,14 @@ SceneSpec build_spec(const toml::table& root, const Ctx& c) {
     ct.kn = gr.positive("kn", 1.1e5, "N/m per m depth");
     ct.ks = gr.number("ks", 1.1e5, 0.0, HUGE_VAL, "N s/m per m depth");
     ct.kt = gr.number("kt", 0.0, 0.0, HUGE_VAL, "N/m per m depth");
+    ct.tangential = gr.choice("tangential", "viscous_regularised", {"viscous_regularised", "spring"}) == "spring"
+                        ? Tangential::Spring : Tangential::ViscousRegularised;
+    if (ct.tangential == Tangential::Spring && ct.kt > 0)
+      gr.fail("kt", "'grains.kt' adds a spring to the viscous reading; with grains.tangential = \"spring\" the "
+                    "tangential stiffness is grains.ks (N/m per m): remove grains.kt");
+    if (ct.tangential == Tangential::Spring && ct.ks > ct.kn)
+      gr.fail("ks", "with grains.tangential = \"spring\" grains.ks is a stiffness and must be <= grains.kn = " +
+                        std::to_string(ct.kn) + " N/m per m (explicit stability of the tangential mode)");
     if (gr.has("eta_n")) ct.eta_n = gr.number("eta_n", 0.0, 0.0, HUGE_VAL, "N s/m per m depth");
     // e >= 1e-4: below it the damping ratio for e (dem/contact_params) exceeds 50, far overdamped
     ct.restitution = gr.number("restitution", 0.5, 1e-4, 1.0, "");

@@ -58,9 +58,12 @@ struct FluidSpec {
   double initial_velocity = 0;  // m/s, uniform x velocity at t = 0 (tests, Galilean checks)
 };
 
+enum class Tangential { ViscousRegularised, Spring };  // the reading of ks (docs/contact_law.md)
+
 struct ContactSpec {
   double kn = 1.1e5;              // N/m per m depth
-  double ks = 1.1e5;              // N s/m per m depth (viscous shear regularisation)
+  Tangential tangential = Tangential::ViscousRegularised;  // grains.tangential
+  double ks = 1.1e5;              // N s/m per m depth (viscous shear regularisation); N/m per m with "spring"
   double kt = 0;                  // N/m per m depth, tangential spring (0 = the paper's pure viscous law)
   std::optional<double> eta_n;    // N s/m per m depth
   double restitution = 0.5;       // used when eta_n is not given

@@ -99,6 +99,8 @@ Simulation::Simulation(scene::SceneSpec spec) : spec_(std::move(spec)), impl_(st
     cfg.grain.kn = ct.kn;
     cfg.grain.ks = ct.ks;
     cfg.grain.kt = ct.kt;
+    cfg.grain.tangential = ct.tangential == scene::Tangential::Spring ? dem::TangentialLaw::Spring
+                                                                       : dem::TangentialLaw::ViscousRegularised;
     cfg.grain.mu = ct.friction;
     cfg.grain.has_shear = ct.friction > 0 && ct.ks > 0;
     cfg.grain.mu_roll = ct.rolling_friction;

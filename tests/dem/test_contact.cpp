@@ -332,3 +332,157 @@ TEST_CASE("absent contact parts allocate and run nothing", "[unit]") {
   REQUIRE(sa.candidate_pairs().size() == 49);
   CHECK(sb.bytes_allocated() >= sa.bytes_allocated() + 49 * sizeof(double));
 }
+
+// ---- The two readings of Table 1's k_s (docs/contact_law.md) --------------------------------
+namespace {
+// A disk (R = 1.5 mm, Table 1 density) hitting the bottom wall with velocity (vx, -vn), no
+// spin, no gravity; returns the state after it has left the wall. dt = t_c/steps_per_contact.
+struct Impact {
+  double vx = 0, vy = 0, omega = 0;
+};
+Impact oblique_impact(const ContactParams& p, double vx0, double vn, double steps_per_contact) {
+  Disks d;
+  d.add(0.5, kR + 1e-6, kR, kRho);
+  d.vx[0] = vx0;
+  d.vy[0] = -vn;
+  DemConfig cfg;
+  cfg.grain = cfg.wall = p;
+  cfg.walls = Walls::box(1, 1, false, false, true, false);
+  DemSolver s(d, cfg);
+  const double dt = kPi / std::sqrt(p.kn / d.mass(0)) / steps_per_contact;
+  bool touched = false;
+  for (int it = 0; it < 1000000; ++it) {
+    s.step(dt);
+    const bool c = s.stats().contacts > 0;
+    if (touched && !c) break;
+    touched = touched || c;
+  }
+  REQUIRE(touched);
+  return {d.vx[0], d.vy[0], d.omega[0]};
+}
+ContactParams reading(TangentialLaw law, double e, double mu) {
+  ContactParams p;
+  p.tangential = law;
+  p.damping_ratio = damping_ratio_for_restitution(e);
+  p.mu = mu;
+  p.has_rolling = false;
+  return p;
+}
+}  // namespace
+
+TEST_CASE("oblique impact, gross sliding: the Coulomb impulse under both readings", "[validation]") {
+  // Disk on a wall, contact-point velocity v_cp = vx + omega R, tangential impulse J along -t:
+  // dvx = -J/m, domega = -2J/(m R) (I = m R^2/2), so dv_cp = -3J/m. If the contact slides all
+  // through (v_cp0 > 3 mu (1 + e) vn) J = mu x normal impulse = mu (1 + e) m vn, whatever the
+  // reading of ks: vx' = vx0 - mu (1 + e) vn, omega' = -2 mu (1 + e) vn / R. Here vn = 0.1 m/s,
+  // vx0 = 0.3 m/s > 3 x 0.3 x 1.5 x 0.1 = 0.135 m/s. Tolerance 1 % of the change (the normal
+  // restitution itself is within 1 %, see the drop test).
+  ThreadGuard tg(1);
+  const double vn = 0.1, vx0 = 0.3, e = 0.5, mu = 0.3;
+  for (TangentialLaw law : {TangentialLaw::ViscousRegularised, TangentialLaw::Spring}) {
+    CAPTURE(static_cast<int>(law));
+    const Impact out = oblique_impact(reading(law, e, mu), vx0, vn, 50);
+    const double dvx = mu * (1 + e) * vn;
+    CHECK(std::abs((vx0 - out.vx) / dvx - 1) < 0.01);
+    CHECK(std::abs(out.omega / (-2 * dvx / kR) - 1) < 0.01);
+    CHECK(out.vy / vn == Approx(e).epsilon(0.01));
+  }
+}
+
+TEST_CASE("oblique impact, sticking: the viscous reading ends rolling, the spring rebounds",
+          "[validation]") {
+  // vn = 0.1 m/s, vx0 = 0.02 m/s < 3 mu (1 + e) vn: friction can stop the contact point.
+  // Viscous reading: the regularised force (capped at m_t |v_cp|/dt) brings v_cp to ~0 and
+  // stores nothing, so the disk leaves rolling: tangential restitution e_t = v_cp'/v_cp0 = 0 and,
+  // by angular momentum about the contact point (m vx R + I omega conserved), vx' = (2/3) vx0.
+  // Tolerance: |e_t| < 0.02 (v_cp decays within the last steps as F_n -> 0), vx' within 1 %.
+  ThreadGuard tg(1);
+  const double vn = 0.1, vx0 = 0.02;
+  {
+    const Impact out = oblique_impact(reading(TangentialLaw::ViscousRegularised, 0.5, 0.3), vx0, vn, 50);
+    CHECK(std::abs((out.vx + out.omega * kR) / vx0) < 0.02);
+    CHECK(out.vx / vx0 == Approx(2.0 / 3.0).epsilon(0.01));
+  }
+  // Spring reading, no slip (mu = 50 so the Coulomb limit is never reached: F_t/F_n ~
+  // ks vx0/(kn vn) = 0.2 at the start of the contact): the contact point is a damped
+  // oscillator of mass m_t = m/3 and stiffness ks, w_t = sqrt(3 ks/m), damping ratio zeta, for the
+  // force pulse t_f = contact_time_factor(zeta) pi/w0 of the normal contact. From x(0) = 0,
+  // x'(0) = v0:  v_cp(t_f) = v0 exp(-zeta w_t t_f) (cos(w_d t_f) - zeta w_t/w_d sin(w_d t_f)),
+  // w_d = w_t sqrt(1 - zeta^2); then vx' = vx0 + (v_cp' - v0)/3. For ks = kn, zeta = 0:
+  // e_t = cos(sqrt(3) pi) = +0.666 (a partial reversal of the spring's swing, not rolling).
+  // vn = 0.01 m/s keeps delta/R ~ 2.5e-3 (the lever arm R - delta/2 enters m_t; at 0.1 m/s it
+  // lowers e_t by 0.02); dt = t_c/800 (the error is O(dt): 0.008 at t_c/200). Tolerance 0.005.
+  const double vn_s = 0.01, vx_s = 0.002;
+  for (double e : {1.0, 0.5}) {
+    CAPTURE(e);
+    ContactParams p = reading(TangentialLaw::Spring, e, 50);
+    const Impact out = oblique_impact(p, vx_s, vn_s, 800);
+    Disks one;
+    one.add(0, 0, kR, kRho);
+    const double m = one.mass(0), z = p.damping_ratio;
+    const double w0 = std::sqrt(p.kn / m), wt = std::sqrt(3 * p.ks / m), wd = wt * std::sqrt(1 - z * z);
+    const double tf = contact_time_factor(z) * kPi / w0;
+    const double et = std::exp(-z * wt * tf) * (std::cos(wd * tf) - z * wt / wd * std::sin(wd * tf));
+    if (e == 1.0) CHECK(et == Approx(std::cos(std::sqrt(3.0) * kPi)).epsilon(1e-12));
+    CHECK(std::abs((out.vx + out.omega * kR) / vx_s - et) < 0.005);
+    CHECK(std::abs(out.vx / vx_s - (1 + (et - 1) / 3)) < 0.005);
+  }
+}
+
+TEST_CASE("block on an incline: the viscous reading creeps at g sin dt, the spring reading sticks",
+          "[validation]") {
+  // Rotation locked (m_t = m). tan(theta) = 0.2 < mu = 0.3, dt = 1e-5 s.
+  // Viscous reading (ks = 1.1e5 N s/m per m): no static friction; the one-step cap makes the
+  // steady creep v = F_t dt/m_t = g sin(theta) dt = 1.92e-5 m/s, i.e. a displacement growing as
+  // v t without bound (0.1 D = 0.3 mm in 16 s). Tolerance 1e-6 on v, 1e-3 on the displacement.
+  // Spring reading (ks = 1.1e5 N/m per m): the spring takes the load F_t = m g sin(theta) at the
+  // static deflection xi = m g sin(theta)/ks = 2.8e-7 m and the block stops: a damped oscillator
+  // w_t = sqrt(ks/m) = 2.6e3 rad/s, zeta = 0.5, so after 0.5 s |v| < 1e-12 m/s and the
+  // displacement equals the deflection (tolerance 1e-3 relative).
+  ThreadGuard tg(1);
+  const double dt = 1e-5, t_end = 0.5;
+  const int n = static_cast<int>(t_end / dt);
+  for (TangentialLaw law : {TangentialLaw::ViscousRegularised, TangentialLaw::Spring}) {
+    CAPTURE(static_cast<int>(law));
+    Incline inc(0.2, 0.3, 0, true);
+    inc.cfg.grain.tangential = inc.cfg.wall.tangential = law;
+    const double x0 = inc.d.x[0];
+    DemSolver s(inc.d, inc.cfg);
+    for (int i = 0; i < n; ++i) s.step(dt);
+    const double m = inc.d.mass(0), gs = inc.g * std::sin(inc.th);
+    const double moved = inc.d.x[0] - x0;
+    if (law == TangentialLaw::ViscousRegularised) {
+      CHECK(inc.d.vx[0] == Approx(gs * dt).epsilon(1e-6));
+      CHECK(moved == Approx(gs * dt * t_end).epsilon(1e-3));
+    } else {
+      CHECK(std::abs(inc.d.vx[0]) < 1e-12);
+      CHECK(moved == Approx(m * gs / 1.1e5).epsilon(1e-3));
+    }
+  }
+  {  // above mu both readings slide at the Coulomb rate a = g (sin - mu cos) (tolerance 1e-3)
+    Incline inc(0.5, 0.3, 0, true);
+    inc.cfg.grain.tangential = inc.cfg.wall.tangential = TangentialLaw::Spring;
+    DemSolver s(inc.d, inc.cfg);
+    for (int i = 0; i < 2000; ++i) s.step(dt);
+    const double v1 = inc.d.vx[0];
+    for (int i = 0; i < 5000; ++i) s.step(dt);
+    const double a = (inc.d.vx[0] - v1) / (5000 * dt);
+    CHECK(a == Approx(inc.g * (std::sin(inc.th) - 0.3 * std::cos(inc.th))).epsilon(1e-3));
+  }
+}
+
+TEST_CASE("the spring reading picks its law, keeps history and refuses ks > kn", "[unit]") {
+  ContactParams p;
+  p.tangential = TangentialLaw::Spring;
+  CHECK(std::holds_alternative<ContactLaw<ShearSpringCoulomb, RollingViscousCoulomb>>(pick_contact_law(p)));
+  p.kt = 1e4;  // unused by the spring reading
+  p.has_rolling = false;
+  CHECK(std::holds_alternative<ContactLaw<ShearSpringCoulomb, NoRolling>>(pick_contact_law(p)));
+  CHECK(ContactLaw<ShearSpringCoulomb, NoRolling>::kHasHistory);
+  CHECK_FALSE(ContactLaw<ShearViscousCoulomb, NoRolling>::kHasHistory);
+  p.ks = 1.1 * p.kn;
+  CHECK_THROWS_AS(validate(p), InputError);
+  p.tangential = TangentialLaw::ViscousRegularised;  // ks is then a viscosity: any value >= 0
+  CHECK_NOTHROW(validate(p));
+}
+
