@@ -33,15 +33,17 @@
 // Same for rolling: M_r = -sign(w_rel) min(k_roll|w_rel|, mu_roll R_eff F_n, I_r|w_rel|/dt),
 // w_rel = omega_i - omega_j, 1/I_r = 1/I_i + 1/I_j, R_eff = R_i R_j/(R_i + R_j) (= R_i on a wall).
 // CREEP OF THE VISCOUS LAW: a loaded contact below the Coulomb limit slides at v_t = F_t dt/m_t
-// (capped branch). Deep in a bed F_t ~ 0.5 N/m, m_t ~ 3e-3 kg/m, dt ~ 1.5e-5 s -> ~3e-3 m/s:
-// a deposited bed keeps flowing slowly. ShearSpringViscousCoulomb adds a tangential spring kt
-// in parallel (Cundall & Strack 1979; docs/references.md §6): the elastic tangential displacement xi
+// (capped branch). Deep in a bed F_t ~ 0.5 N/m, m_t ~ 3e-3 kg/m, dt ~ 1.5e-5 s -> ~3e-3 m/s.
+// Measured on a resting bed (docs/contact_law.md) this is mostly a bounded jitter (~3e-4 m/s at
+// dt = 2.3e-5 s, 10x less at 10x smaller dt): the surface shifts ~0.01 D, then locks.
+// ShearSpringViscousCoulomb (viscous reading + kt > 0) adds a tangential spring kt in parallel
+// (Cundall & Strack 1979; docs/references.md §6): the elastic tangential displacement xi
 // (history, one double per contact) holds the static load, so the contact sticks
 // (v_t -> 0) below mu F_n; the capped viscous term still damps; at the Coulomb limit the
 // spring is reset to xi = -(F_t + c v_t)/kt (slip). With c = m_t/dt the spring is over-damped:
 // sticking is reached as exp(-t/tau), tau = c/kt = m_t/(dt kt) (~6 ms for Table 1 grains at
-// dt = 1.35e-5 s, kt = kn/3). Stability: kt <= kn keeps
-// sqrt(kt/m_t) <= sqrt(3) omega0, inside the bound at dt = t_c/50.
+// dt = 1.35e-5 s, kt = kn/3; measured on a bed it does not remove the jitter, see the doc).
+// Stability: kt <= kn keeps sqrt(kt/m_t) <= sqrt(3) omega0, inside the bound at dt = t_c/50.
 // Cost: ~40 flops + 1 sqrt (eta_n) per touching pair, no branches beyond the min/clamps.
 #include <algorithm>
 #include <cmath>
