@@ -1,7 +1,9 @@
 #pragma once
 // [SECTION] Contact law of the paper (Section 2.2), composed from independent parts:
 //   normal   NormalKelvinVoigt                     (always)
-//   shear    NoShear | ShearViscousCoulomb | ShearSpringViscousCoulomb   (optional)
+//   shear    NoShear | ShearViscousCoulomb | ShearSpringViscousCoulomb | ShearSpringCoulomb
+//            (optional; which one follows ContactParams::tangential, the reading of Table 1's
+//            k_s, and kt: docs/contact_law.md)
 //   rolling  NoRolling | RollingViscousCoulomb      (optional)
 // ContactLaw<Shear, Rolling> is picked ONCE per material (pick_contact_law) and visited once
 // per contact loop, so a scene without rolling friction compiles and runs no rolling code
@@ -31,15 +33,17 @@
 // Same for rolling: M_r = -sign(w_rel) min(k_roll|w_rel|, mu_roll R_eff F_n, I_r|w_rel|/dt),
 // w_rel = omega_i - omega_j, 1/I_r = 1/I_i + 1/I_j, R_eff = R_i R_j/(R_i + R_j) (= R_i on a wall).
 // CREEP OF THE VISCOUS LAW: a loaded contact below the Coulomb limit slides at v_t = F_t dt/m_t
-// (capped branch). Deep in a bed F_t ~ 0.5 N/m, m_t ~ 3e-3 kg/m, dt ~ 1.5e-5 s -> ~3e-3 m/s:
-// a deposited bed keeps flowing slowly. ShearSpringViscousCoulomb adds a tangential spring kt
-// in parallel (Cundall & Strack 1979; docs/references.md §6): the elastic tangential displacement xi
+// (capped branch). Deep in a bed F_t ~ 0.5 N/m, m_t ~ 3e-3 kg/m, dt ~ 1.5e-5 s -> ~3e-3 m/s.
+// Measured on a resting bed (docs/contact_law.md) this is mostly a bounded jitter (~3e-4 m/s at
+// dt = 2.3e-5 s, 10x less at 10x smaller dt): the surface shifts ~0.01 D, then locks.
+// ShearSpringViscousCoulomb (viscous reading + kt > 0) adds a tangential spring kt in parallel
+// (Cundall & Strack 1979; docs/references.md §6): the elastic tangential displacement xi
 // (history, one double per contact) holds the static load, so the contact sticks
 // (v_t -> 0) below mu F_n; the capped viscous term still damps; at the Coulomb limit the
 // spring is reset to xi = -(F_t + c v_t)/kt (slip). With c = m_t/dt the spring is over-damped:
 // sticking is reached as exp(-t/tau), tau = c/kt = m_t/(dt kt) (~6 ms for Table 1 grains at
-// dt = 1.35e-5 s, kt = kn/3). Stability: kt <= kn keeps
-// sqrt(kt/m_t) <= sqrt(3) omega0, inside the bound at dt = t_c/50.
+// dt = 1.35e-5 s, kt = kn/3; measured on a bed it does not remove the jitter, see the doc).
+// Stability: kt <= kn keeps sqrt(kt/m_t) <= sqrt(3) omega0, inside the bound at dt = t_c/50.
 // Cost: ~40 flops + 1 sqrt (eta_n) per touching pair, no branches beyond the min/clamps.
 #include <algorithm>
 #include <cmath>
@@ -102,7 +106,27 @@ struct ShearViscousCoulomb {
   }
 };
 
-// Spring + capped viscous + Coulomb (see the header comment). xi is stored per contact.
+namespace detail {
+// Cundall-Strack spring kt in parallel with a dashpot c, capped at Coulomb (shared by the two
+// spring laws below). xi is the elastic tangential elongation (m), one double per contact.
+inline void spring_dashpot_coulomb(double kt, double c_visc, double mu, const PairInput& c, double fn,
+                                   double dt, double vt, double tx, double ty, PairForce& out) {
+  double xi = c.xi + vt * dt;
+  double ft = -kt * xi - c_visc * vt;
+  const double lim = mu * fn;
+  if (std::abs(ft) > lim) {
+    ft = ft > 0 ? lim : -lim;
+    xi = -(ft + c_visc * vt) / kt;  // slip: the spring keeps what Coulomb allows
+  }
+  out.xi = fn > 0 ? xi : 0.0;  // a contact that lost its load forgets its history
+  out.fx += ft * tx;
+  out.fy += ft * ty;
+  out.tz_i += c.r_i * ft;
+  out.tz_j += c.r_j * ft;
+}
+}  // namespace detail
+
+// Viscous reading + spring kt in parallel (see the header comment). xi is stored per contact.
 struct ShearSpringViscousCoulomb {
   static void apply(const ContactParams& p, const PairInput& c, double fn, double dt,
                     PairForce& out) {
@@ -111,18 +135,27 @@ struct ShearSpringViscousCoulomb {
     const double inv_mt =
         c.inv_m_i + c.inv_m_j + c.r_i * c.r_i * c.inv_i_i + c.r_j * c.r_j * c.inv_i_j;
     const double visc = std::min(p.ks, 1.0 / (inv_mt * dt));  // N s/m, capped as above
-    double xi = c.xi + vt * dt;
-    double ft = -p.kt * xi - visc * vt;
-    const double lim = p.mu * fn;
-    if (std::abs(ft) > lim) {
-      ft = ft > 0 ? lim : -lim;
-      xi = -(ft + visc * vt) / p.kt;  // slip: the spring keeps what Coulomb allows
-    }
-    out.xi = fn > 0 ? xi : 0.0;  // a contact that lost its load forgets its history
-    out.fx += ft * tx;
-    out.fy += ft * ty;
-    out.tz_i += c.r_i * ft;
-    out.tz_j += c.r_j * ft;
+    detail::spring_dashpot_coulomb(p.kt, visc, p.mu, c, fn, dt, vt, tx, ty, out);
+  }
+};
+
+// SPRING READING of Table 1 (k_s = 1.1e5 "N/m": a tangential stiffness). Cundall & Strack
+// (1979, Geotechnique 29:47) spring of stiffness ks, capped at mu F_n, with a dashpot of the
+// normal contact's damping ratio on the tangential mode: c = 2 zeta sqrt(m_t ks) (the paper
+// gives no tangential damping; this choice makes a sticking contact's tangential oscillation,
+// frequency w_t = sqrt(ks/m_t) = sqrt(3 ks/m*) for two disks, decay like the normal one), capped
+// at m_t/dt like the viscous law. Stability: ks <= kn keeps w_t dt <= sqrt(3) w0 dt (0.11 at
+// dt = t_c/50; the bound is 2), checked by validate(). Cost: the viscous law's + 1 sqrt.
+struct ShearSpringCoulomb {
+  static void apply(const ContactParams& p, const PairInput& c, double fn, double dt,
+                    PairForce& out) {
+    const double tx = -c.ny, ty = c.nx;
+    const double vt = c.dvx * tx + c.dvy * ty + c.omega_i * c.r_i + c.omega_j * c.r_j;
+    const double inv_mt =
+        c.inv_m_i + c.inv_m_j + c.r_i * c.r_i * c.inv_i_i + c.r_j * c.r_j * c.inv_i_j;
+    const double m_t = 1.0 / inv_mt;
+    const double visc = std::min(2.0 * p.damping_ratio * std::sqrt(m_t * p.ks), m_t / dt);
+    detail::spring_dashpot_coulomb(p.ks, visc, p.mu, c, fn, dt, vt, tx, ty, out);
   }
 };
 
@@ -149,7 +182,8 @@ template <class Shear, class Rolling>
 struct ContactLaw {
   static constexpr bool kHasShear = !std::is_same_v<Shear, NoShear>;
   static constexpr bool kHasRolling = !std::is_same_v<Rolling, NoRolling>;
-  static constexpr bool kHasHistory = std::is_same_v<Shear, ShearSpringViscousCoulomb>;
+  static constexpr bool kHasHistory =
+      std::is_same_v<Shear, ShearSpringViscousCoulomb> || std::is_same_v<Shear, ShearSpringCoulomb>;
   // Full contact force for a touching pair (delta > 0).
   static PairForce evaluate(const ContactParams& p, const PairInput& c, double dt) {
     PairForce out;
@@ -168,13 +202,18 @@ using AnyContactLaw =
                  ContactLaw<NoShear, RollingViscousCoulomb>,
                  ContactLaw<ShearViscousCoulomb, RollingViscousCoulomb>,
                  ContactLaw<ShearSpringViscousCoulomb, NoRolling>,
-                 ContactLaw<ShearSpringViscousCoulomb, RollingViscousCoulomb>>;
+                 ContactLaw<ShearSpringViscousCoulomb, RollingViscousCoulomb>,
+                 ContactLaw<ShearSpringCoulomb, NoRolling>,
+                 ContactLaw<ShearSpringCoulomb, RollingViscousCoulomb>>;
 
 // Decide once: the composition follows has_shear / has_rolling (and a zero mu or mu_roll
-// drops the part, since it would produce no force).
+// drops the part, since it would produce no force), then the reading of ks (p.tangential).
 inline AnyContactLaw pick_contact_law(const ContactParams& p) {
   const bool shear = p.has_shear && p.mu > 0 && p.ks > 0;
   const bool roll = p.has_rolling && p.mu_roll > 0 && p.k_roll > 0;
+  if (shear && p.tangential == TangentialLaw::Spring)
+    return roll ? AnyContactLaw{ContactLaw<ShearSpringCoulomb, RollingViscousCoulomb>{}}
+                : AnyContactLaw{ContactLaw<ShearSpringCoulomb, NoRolling>{}};
   if (shear && p.kt > 0)
     return roll ? AnyContactLaw{ContactLaw<ShearSpringViscousCoulomb, RollingViscousCoulomb>{}}
                 : AnyContactLaw{ContactLaw<ShearSpringViscousCoulomb, NoRolling>{}};

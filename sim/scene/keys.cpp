@@ -222,8 +222,9 @@ std::vector<Key> build_table() {
       K("grains", "density", T::Number, "kg/m^3", "grain density (lighter than the fluid is warned)", JE_FIELD(s.grains.density)).def(2650.0).positive(),
       K("grains", "bed", T::String, "", "moving grains from a bed file (path relative to the scene)", JE_FIELD(s.grains.bed_file)).def(std::string()),
       K("grains", "kn", T::Number, "N/m per m depth", "normal contact stiffness (too soft for the bed's weight is refused with the value to use)", JE_FIELD(s.grains.contact.kn)).def(1.1e5).positive(),
-      K("grains", "ks", T::Number, "N s/m per m depth", "viscous tangential coefficient", JE_FIELD(s.grains.contact.ks)).def(1.1e5).range(0, kInf),
+      K("grains", "ks", T::Number, "N s/m per m depth", "tangential coefficient: viscous (N s/m per m) or, with tangential = spring, a stiffness (N/m per m)", JE_FIELD(s.grains.contact.ks)).def(1.1e5).range(0, kInf),
       K("grains", "kt", T::Number, "N/m per m depth", "tangential spring (0 = pure viscous law)", JE_FIELD(s.grains.contact.kt)).def(0.0).range(0, kInf),
+      K("grains", "tangential", T::Choice, "", "reading of ks: viscous_regularised (N s/m, the paper's) or spring (N/m, Cundall-Strack); docs/contact_law.md", JE_FIELD(s.grains.contact.tangential)).def(std::string("viscous_regularised")).choices({"viscous_regularised", "spring"}),
       K("grains", "eta_n", T::Number, "N s/m per m depth", "normal damping (instead of restitution)", JE_FIELD(s.grains.contact.eta_n)).optional().range(0, kInf).dyn(nullptr, "not set: restitution is used"),
       // e >= 1e-4: below it the damping ratio for e (dem/contact_params) exceeds 50, far overdamped
       K("grains", "restitution", T::Number, "", "normal restitution, used when eta_n is not given", JE_FIELD(s.grains.contact.restitution))

@@ -141,6 +141,13 @@ void read_grains(const Ctx& c, const toml::table& root, SceneSpec& s) {
   if (gr.present() || s.has(Effect::Obstacles)) {
     gr.allow("grains");
     gr.read_all("grains", s);
+    auto& ct = g.contact;
+    if (ct.tangential == "spring" && ct.kt > 0)
+      gr.fail("kt", "'grains.kt' adds a spring to the viscous reading; with grains.tangential = \"spring\" the "
+                    "tangential stiffness is grains.ks (N/m per m): remove grains.kt");
+    if (ct.tangential == "spring" && ct.ks > ct.kn)
+      gr.fail("ks", "with grains.tangential = \"spring\" grains.ks is a stiffness and must be <= grains.kn = " +
+                        std::to_string(ct.kn) + " N/m per m (explicit stability of the tangential mode)");
     if (gr.has("eta_n") && gr.has("restitution"))
       gr.fail("eta_n", "give either 'grains.eta_n' or 'grains.restitution', not both");
     for (const char* k : {"rolling_friction", "rolling_viscosity"})

@@ -64,7 +64,8 @@ struct FluidSpec {
 
 struct ContactSpec {
   double kn = 1.1e5;              // N/m per m depth
-  double ks = 1.1e5;              // N s/m per m depth (viscous shear regularisation)
+  std::string tangential = "viscous_regularised";  // grains.tangential: the reading of ks (docs/contact_law.md)
+  double ks = 1.1e5;              // N s/m per m depth (viscous shear regularisation); N/m per m with "spring"
   double kt = 0;                  // N/m per m depth, tangential spring (0 = the paper's pure viscous law)
   std::optional<double> eta_n;    // N s/m per m depth
   double restitution = 0.5;       // used when eta_n is not given
