@@ -252,7 +252,7 @@ int bench_main(const BenchOptions& o) {
   }
   // cost model (app/cost_model.hpp): per-stage coefficients for `check` / `run` predictions
   if (all || o.only == "cost") calibrate_cost_model(o.quick);
-  std::string js = j.dump();
+  std::string js = io::to_text(j);
   if (!o.json.empty()) io::write_file_atomic(o.json, js);
   return kOk;
 }

@@ -193,23 +193,24 @@ io::Json to_json(const CostCoefficients& c) {
   j["t_setup_s"] = c.t_setup;
   return j;
 }
-// Reads "key": number pairs of one thread count's block from our own file (flat scan).
+// Reads one thread count's block of our own file (nlohmann-json); false when the block or one
+// of its coefficients is missing, negative or not a number (a file that is not JSON too).
 bool parse_block(const std::string& text, int threads, CostCoefficients& c) {
-  const std::string tag = "\"" + std::to_string(threads) + "\": {";
-  auto at = text.find(tag);
-  if (at == std::string::npos) return false;
-  auto end = text.find("\"t_setup_s\"", at);
-  if (end == std::string::npos) return false;
-  end = text.find_first_of(",}", text.find(':', end));
+  const io::Json j = io::Json::parse(text, nullptr, false);
+  if (j.is_discarded()) return false;
+  const std::string block = "/threads/" + std::to_string(threads) + "/";
   auto num = [&](const std::string& key, double& out) {
-    auto k = text.find("\"" + key + "\":", at);
-    if (k == std::string::npos || k > end) return false;
-    out = std::strtod(text.c_str() + k + key.size() + 3, nullptr);
+    out = io::number_at(j, block + key);
     return std::isfinite(out) && out >= 0;
+  };
+  auto pointer_token = [](std::string k) {  // a '/' in a key is "~1" in a JSON pointer (RFC 6901)
+    for (std::size_t i; (i = k.find('/')) != std::string::npos;) k.replace(i, 1, "~1");
+    return k;
   };
   bool ok = true;
   for (int m = 0; m < 3; ++m)
-    for (int p = 0; p < 2; ++p) ok = num(cell_key(m, p), c.c_cell[cell_key(m, p)]) && ok;
+    for (int p = 0; p < 2; ++p)
+      ok = num("c_cell_s_per_cell_step/" + pointer_token(cell_key(m, p)), c.c_cell[cell_key(m, p)]) && ok;
   ok = num("c_fixed_s_per_link_cell_step", c.c_fixed) && ok;
   ok = num("c_moving_s_per_link_cell_step", c.c_moving) && ok;
   ok = num("c_grain_s_per_grain_substep", c.c_grain) && ok;
@@ -457,7 +458,7 @@ CostCoefficients calibrate_cost_model(bool quick) {
     }
     std::error_code ec;
     fs::create_directories(fs::path(path).parent_path(), ec);
-    io::write_file_atomic(path, j.dump());
+    io::write_file_atomic(path, io::to_text(j));
     std::printf("  written to %s\n", path.c_str());
   }
   return c;

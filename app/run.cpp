@@ -355,8 +355,7 @@ void print_breakdown(const sim::Simulation& sim, double frames_s, double wall) {
 
 // ---------------------------------------------------------------------------------------
 // [SECTION] Results block: the scene kind's key results, read from the run's own results
-// (Simulation::results(): its flat scalars, and for the few values that have no scalar, the
-// number after the key in its JSON text).
+// (Simulation::results(): its flat scalars, and its JSON for the values that have no scalar).
 // ---------------------------------------------------------------------------------------
 double scalar(const sim::Simulation& sim, const std::string& key, double fallback = NAN) {
   for (auto& [k, v] : sim.scalars())
@@ -364,41 +363,17 @@ double scalar(const sim::Simulation& sim, const std::string& key, double fallbac
   return fallback;
 }
 
-// The number after "key": in `text` from position `from` on (our own Json::dump format); NaN if
-// absent. `pos` (optional) receives the position after the number.
-double json_number(const std::string& text, const std::string& key, std::size_t from = 0, std::size_t* pos = nullptr) {
-  const std::string k = "\"" + key + "\": ";
-  const auto i = text.find(k, from);
-  if (i == std::string::npos) return NAN;
-  const char* b = text.c_str() + i + k.size();
-  char* e = nullptr;
-  const double v = std::strtod(b, &e);
-  if (e == b) return NAN;
-  if (pos) *pos = std::size_t(e - text.c_str());
-  return v;
-}
-
 struct Mover {
   double id, t, x_over_H, u;
 };
 // the first movers of results()["onset"]["first_movers"], in onset order
-std::vector<Mover> first_movers(const std::string& text) {
+std::vector<Mover> first_movers(const io::Json& r) {
   std::vector<Mover> v;
-  auto a = text.find("\"first_movers\": [");
-  if (a == std::string::npos) return v;
-  const auto end = text.find(']', a);
-  std::size_t p = a;
-  while (true) {
-    std::size_t q = 0;
-    Mover m{};
-    m.id = json_number(text, "id", p, &q);
-    if (std::isnan(m.id) || q > end) break;
-    m.t = json_number(text, "time_s", q);
-    m.x_over_H = json_number(text, "x_over_H", q);
-    m.u = json_number(text, "inlet_velocity_m_per_s", q, &p);
-    if (std::isnan(m.u) || p > end) break;
-    v.push_back(m);
-  }
+  const io::Json::json_pointer list("/onset/first_movers");
+  if (!r.contains(list) || !r.at(list).is_array()) return v;
+  for (auto& m : r.at(list))
+    v.push_back({io::number_at(m, "/id"), io::number_at(m, "/time_s"), io::number_at(m, "/x_over_H"),
+                 io::number_at(m, "/inlet_velocity_m_per_s")});
   return v;
 }
 
@@ -409,13 +384,13 @@ std::string mover_line(const Mover& m) {
   return b;
 }
 
-void print_results(const sim::Simulation& sim, const std::string& text, const std::string& stop_reason) {
+void print_results(const sim::Simulation& sim, const io::Json& r, const std::string& stop_reason) {
   const auto& s = sim.spec();
   std::printf("results (t = %.6g s)\n", sim.time());
   bool any = false;
-  if (text.find("\"onset\": {") != std::string::npos) {
+  if (r.contains("onset")) {
     any = true;
-    const auto mv = first_movers(text);
+    const auto mv = first_movers(r);
     if (mv.empty())
       std::printf("  onset: no grain moved (threshold %.3g of its diameter; %.0f candidates)\n", s.onset.threshold,
                   scalar(sim, "onset.candidate_count", 0));
@@ -431,7 +406,7 @@ void print_results(const sim::Simulation& sim, const std::string& text, const st
   if (std::isfinite(scalar(sim, "free_jet.exponent"))) {
     any = true;
     std::printf("  free jet: centreline decay exponent %.4f +- %.4f (standard error; Bickley theory -1/3)\n",
-                scalar(sim, "free_jet.exponent"), json_number(text, "exponent_se"));
+                scalar(sim, "free_jet.exponent"), io::number_at(r, "/free_jet/exponent_se"));
     std::printf("  free jet: virtual origin lambda = %.4g m (%.3g nozzle widths)\n", scalar(sim, "free_jet.lambda_m"),
                 scalar(sim, "free_jet.lambda_over_b"));
   }
@@ -447,7 +422,7 @@ void print_results(const sim::Simulation& sim, const std::string& text, const st
     std::printf("  obstacles: drag coefficient c_D = %.4f, lift coefficient c_L = %.4f (per unit depth, mean inlet "
                 "velocity %.4g m/s)\n",
                 scalar(sim, "obstacles.drag_coefficient"), scalar(sim, "obstacles.lift_coefficient"),
-                json_number(text, "reference_velocity_m_per_s"));
+                io::number_at(r, "/obstacles/reference_velocity_m_per_s"));
   }
   if (std::isfinite(scalar(sim, "steady.reached")))
     std::printf("  steady state: %s (watched value %.6g)\n", scalar(sim, "steady.reached") > 0 ? "reached" : "not reached",
@@ -608,7 +583,7 @@ int run_main(const RunOptions& o) {
       summary["warnings"] = pre.warnings;
       summary["notes"] = pre.notes;
       summary["simulated_time_s"] = 0.0;
-      io::write_file_atomic(out + "/summary.json", summary.dump());
+      io::write_file_atomic(out + "/summary.json", io::to_text(summary));
       io::write_file_atomic(out + "/results.tsv", "status\tunstable\nexit_code\t3\nsimulated_time_s\t0\n");
       std::fprintf(stderr, "%s: unstable during %s; summary in %s/summary.json\n", spec.name.c_str(), phase.c_str(),
                    out.c_str());
@@ -659,7 +634,7 @@ int run_main(const RunOptions& o) {
     for (auto& d : sim->view().disks) moved = moved || (d.kind == DiskKind::Grain && d.first_mover_rank == 1);
     if (!moved) return;
     onset_announced = true;
-    const auto mv = first_movers(sim->results().dump());
+    const auto mv = first_movers(sim->results());
     if (mv.empty()) return;
     if (prog.tty && !o.quiet) std::fprintf(stderr, "\n");
     std::fflush(stderr);
@@ -760,12 +735,11 @@ int run_main(const RunOptions& o) {
 
   // the results, once (also what the stop reason is read from)
   io::Json results;
-  std::string results_error, results_text;
+  std::string results_error;
   bool have_results = false;
   if (code != kUnstable) {
     try {
       results = sim->results();
-      results_text = results.dump();
       have_results = true;
     } catch (const std::exception& e) {
       results_error = e.what();
@@ -841,10 +815,12 @@ int run_main(const RunOptions& o) {
   summary["memory_bytes"] = mem;
   summary["simulated_time_s"] = sim->time();
   if (have_results) summary["results"] = results;
+  summary["scalars"] = io::Json::object();  // the flat results by key: what sweep and tradeoff read
+  for (auto& [k, v] : sim->scalars()) summary["scalars"][k] = v;
   if (!results_error.empty()) summary["results_error"] = results_error;
   series_files.sync(out, sim->series());
   for (auto& [name, table] : sim->result_tables()) table.save(out + "/series/" + name + ".csv");
-  io::write_file_atomic(out + "/summary.json", summary.dump());
+  io::write_file_atomic(out + "/summary.json", io::to_text(summary));
   // flat scalar results for studies
   // results.tsv: "done" for every normal end (the studies read it); summary.json has the reason
   std::string tsv = "status\t" + std::string(code == kOk ? "done" : status) + "\nexit_code\t" + std::to_string(code) + "\n";
@@ -882,7 +858,7 @@ int run_main(const RunOptions& o) {
     }
   }
   if (!o.quiet) print_breakdown(*sim, frames.seconds, wall);
-  if (have_results) print_results(*sim, results_text, stop_reason);
+  if (have_results) print_results(*sim, results, stop_reason);
   int movie_code = kOk;
   if (o.movie && !spec.output.frames.empty()) {
     std::string msg;

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <limits>
 #include <map>
 
@@ -150,11 +149,11 @@ std::string unit_of(const std::string& key) {
 
 std::vector<GroupStats> aggregate(const Study& s, const CsvTable& t) {
   std::vector<int> gcol;
-  for (auto& k : s.group_by) gcol.push_back(t.column(k));
-  const int st = t.column("status"), mc = t.column(s.metric), xc = t.column("onset.x_over_H");
+  for (auto& k : s.group_by) gcol.push_back(t.index(k));
+  const int st = t.index("status"), mc = t.index(s.metric), xc = t.index("onset.x_over_H");
   std::vector<GroupStats> groups;
   std::vector<std::vector<double>> metric, xh;
-  for (auto& r : t.rows) {
+  for (auto& r : t.cells()) {
     std::vector<std::string> key;
     for (int c : gcol) key.push_back(c >= 0 ? r[std::size_t(c)] : "");
     auto it = std::find_if(groups.begin(), groups.end(), [&](auto& g) { return g.values == key; });
@@ -182,20 +181,21 @@ std::vector<GroupStats> aggregate(const Study& s, const CsvTable& t) {
 // [SECTION] summary.csv
 // ---------------------------------------------------------------------------------------
 void write_summary_csv(const std::string& path, const Study& s, const std::vector<GroupStats>& groups) {
-  CsvTable t;
-  for (auto& k : s.group_by) t.header.push_back(with_unit(k, k));
-  for (const char* h : {"cases", "ok"}) t.header.push_back(h);
-  t.header.push_back(s.metric + " n");
-  t.header.push_back(with_unit(s.metric + " mean", s.metric));
-  t.header.push_back(with_unit(s.metric + " sd", s.metric));
+  std::vector<std::string> head;
+  for (auto& k : s.group_by) head.push_back(with_unit(k, k));
+  for (const char* h : {"cases", "ok"}) head.push_back(h);
+  head.push_back(s.metric + " n");
+  head.push_back(with_unit(s.metric + " mean", s.metric));
+  head.push_back(with_unit(s.metric + " sd", s.metric));
   // the first mover's location as well, unless it is the metric already (n: cases with a value;
   // ok - n cases did not move within the run)
   const bool xh_too = s.metric != "onset.x_over_H";
   if (xh_too) {
-    t.header.push_back("onset.x_over_H n");
-    t.header.push_back("onset.x_over_H mean (-)");
-    t.header.push_back("onset.x_over_H sd (-)");
+    head.push_back("onset.x_over_H n");
+    head.push_back("onset.x_over_H mean (-)");
+    head.push_back("onset.x_over_H sd (-)");
   }
+  CsvTable t(head);
   for (auto& g : groups) {
     std::vector<std::string> r = g.values;
     r.push_back(std::to_string(g.cases));
@@ -208,9 +208,9 @@ void write_summary_csv(const std::string& path, const Study& s, const std::vecto
       r.push_back(fmt(g.x_over_h.mean));
       r.push_back(fmt(g.x_over_h.sd));
     }
-    t.rows.push_back(std::move(r));
+    t.text_row(std::move(r));
   }
-  write_csv_atomic(path, t);
+  t.save(path);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -332,12 +332,12 @@ render::Figure onset_locations_figure(const Study& s, const Axes& a, const CsvTa
             std::string(a.key == "grains.mean_diameter" ? " (cf. paper Fig. 10)" : "");
   p.xlabel = "initial position of the first mover x/H (-)";
   p.ylabel = a.label;
-  const int st = t.column("status"), xc = t.column("onset.x_over_H");
+  const int st = t.index("status"), xc = t.index("onset.x_over_H");
   std::vector<int> gcol;
-  for (auto& k : s.group_by) gcol.push_back(t.column(k));
+  for (auto& k : s.group_by) gcol.push_back(t.index(k));
   std::vector<std::vector<std::string>> keys;
   double ylo = HUGE_VAL, yhi = -HUGE_VAL;
-  for (auto& r : t.rows) {
+  for (auto& r : t.cells()) {
     if (st < 0 || xc < 0 || r[std::size_t(st)] != "ok") continue;
     double xh = to_number(r[std::size_t(xc)]);
     if (!std::isfinite(xh)) continue;

@@ -10,8 +10,9 @@
 // Files (all under OUT):
 //   study.toml      copy of the study file (provenance)
 //   results.csv     one row per finished case, in case order; fixed column set
-//                   (case_id, grid keys, status, exit_code, kResultKeys, metric, case_wall_time_s);
-//                   rewritten atomically (tmp + rename) after each case, so a crash loses nothing.
+//                   (case_id, grid keys, status, exit_code, kResultKeys, metric, case_wall_time_s)
+//                   from each case's summary.json; rewritten atomically (tmp + rename) after
+//                   each case, so a crash loses nothing.
 //   summary.csv     mean and sample standard deviation (n-1) over seeds per group_by group.
 //   plots/critical_velocity.png, plots/onset_locations.png (render module; skipped with a
 //                   warning when no OpenGL context can be created).
@@ -26,11 +27,15 @@
 #include <string>
 #include <vector>
 
+#include "sim/io/files.hpp"
+
 namespace CLI {
 class App;
 }
 
 namespace je::app {
+
+using io::CsvTable;  // results.csv, summary.csv: the one table type (sim/io/files.hpp)
 
 struct SweepOptions {
   std::string study_file;
@@ -88,27 +93,25 @@ std::vector<Case> expand_cases(const Study& s);            // Cartesian product,
 std::vector<std::string> case_overrides(const Study& s, const Case& c);  // fixed set, then grid
 std::string grid_value_label(const std::string& toml_text);  // "\"bgk\"" -> bgk
 
-// Result keys always given a column (absent from results.tsv: "nan").
+// Result keys always given a column (absent from a run's summary.json: "nan").
 extern const std::vector<std::string> kResultKeys;
 std::vector<std::string> result_columns(const Study& s);
 
-// Tolerant readers/writers of the files above.
-std::map<std::string, std::string> read_results_tsv(const std::string& path);  // {} if missing
-struct CsvTable {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  int column(const std::string& name) const;  // -1 if absent
-};
-CsvTable read_csv(const std::string& path);  // empty table if missing
-void write_csv_atomic(const std::string& path, const CsvTable& t);
+// A finished run's results, read from its summary.json (nlohmann-json), as flat text by key:
+// "status" ("done" for every normal end, exit code 0; otherwise summary.json's status),
+// "exit_code", "wall_time_s", "steps", "threads", "simulated_time_s", and every flat scalar of
+// summary.json "scalars" ("onset.time_s", ...; null: "nan"). {} if the file is missing or
+// not JSON (a case killed before it wrote its summary).
+std::map<std::string, std::string> read_run_results(const std::string& run_dir);
 
 // True when a finished case need not run again (status ok, or failed with exit 2 or 3).
+bool case_is_final(const std::string& status, int exit_code);
+
 // Child processes of a study or a tradeoff ladder. child_environment: ours, minus MPI launcher
 // variables, with OMP_NUM_THREADS = threads. spawn: fork + exec with stdin from /dev/null,
 // stdout and stderr to log_path, default SIGINT/SIGTERM, and the child killed when we die.
 std::vector<std::string> child_environment(int threads);
 pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const std::vector<std::string>& env,
             const std::string& log_path);
-bool case_is_final(const std::string& status, int exit_code);
 
 }  // namespace je::app

@@ -67,18 +67,13 @@ std::string fmt(double v, const char* f = "%.6g") {
   return b;
 }
 
-// memory_bytes.total from a summary.json (the file is ours, written by io::Json)
+// memory_bytes.total from a summary.json (NaN when the file or the value is missing)
 double summary_memory_total(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return kNaN;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string s = ss.str();
-  auto m = s.find("\"memory_bytes\"");
-  if (m == std::string::npos) return kNaN;
-  auto t = s.find("\"total\":", m);
-  if (t == std::string::npos) return kNaN;
-  return std::strtod(s.c_str() + t + 8, nullptr);
+  try {
+    return io::number_at(io::read_json(path), "/memory_bytes/total");
+  } catch (const std::exception&) {
+    return kNaN;
+  }
 }
 
 // ---------------------------------------------------------------------------------------
@@ -238,7 +233,7 @@ int tradeoff_main(const TradeoffOptions& opt) {
         x.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
         x.peak_rss_bytes = double(ru.ru_maxrss) * 1024.0;
         const std::string dir = (fs::path(out) / "cases" / x.id).string();
-        auto res = read_results_tsv(dir + "/results.tsv");
+        auto res = read_run_results(dir);
         x.status = res.count("status") ? res["status"] : "failed";
         if (x.exit_code == 0 && x.status != "done") x.exit_code = 1;
         for (auto& [key, val] : res) {
@@ -324,8 +319,7 @@ int tradeoff_main(const TradeoffOptions& opt) {
       head.push_back(m.column + u + "_vs_richardson");
     }
   }
-  CsvTable csv;
-  csv.header = head;
+  CsvTable csv(head);
   auto num = [](double d) { return std::isfinite(d) ? fmt(d, "%.9g") : std::string("nan"); };
   for (std::size_t i = 0; i < v.size(); ++i) {
     auto& x = v[i];
@@ -345,9 +339,9 @@ int tradeoff_main(const TradeoffOptions& opt) {
         row.push_back(num(er == an.err_rich[i].end() ? kNaN : er->second));
       }
     }
-    csv.rows.push_back(row);
+    csv.text_row(row);
   }
-  write_csv_atomic(out + "/tradeoff.csv", csv);
+  csv.save(out + "/tradeoff.csv");
 
   // ---- summary.json ----
   io::Json j = io::Json::object();
@@ -412,8 +406,8 @@ int tradeoff_main(const TradeoffOptions& opt) {
     jrec.push_back(e);
   }
   j["recommendation"] = jrec;
-  io::write_file_atomic(out + "/summary.json", j.dump());
-  if (!o.json.empty()) io::write_file_atomic(o.json, j.dump());
+  io::write_file_atomic(out + "/summary.json", io::to_text(j));
+  if (!o.json.empty()) io::write_file_atomic(o.json, io::to_text(j));
 
   // ---- Pareto plot: error vs wall time, log-log, one series per knob, one panel per metric ----
   try {

@@ -2,8 +2,8 @@
 # Installs the Debian 12 packages jeterosion needs, skipping what is installed (idempotent).
 # Usage: scripts/install-deps.sh [--with-optional]   (optional: Open MPI and ffmpeg)
 set -euo pipefail
-required=(g++ cmake make pkg-config libeigen3-dev libpng-dev libosmesa6-dev libimgui-dev libstb-dev
-          catch2 libtomlplusplus-dev libcli11-dev)
+required=(g++ cmake make pkg-config libpng-dev libosmesa6-dev libimgui-dev libstb-dev
+          catch2 libtomlplusplus-dev libcli11-dev nlohmann-json3-dev)
 optional=(libopenmpi-dev openmpi-bin ffmpeg)
 want=("${required[@]}")
 if [[ "${1:-}" == "--with-optional" ]]; then want+=("${optional[@]}"); fi

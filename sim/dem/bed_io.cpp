@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "sim/core/core.hpp"
+#include "sim/io/files.hpp"
 
 namespace je::dem {
 
@@ -16,19 +17,26 @@ constexpr const char* kColumns = "id x_m y_m r_m";
 }  // namespace
 
 void write_bed(const std::string& path, const Bed& bed) {
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw InputError(path, "bed.file", "cannot open bed file for writing");
   const Disks& d = bed.disks;
-  std::fprintf(f, "%s\n# units: SI (m)\n# seed: %llu\n# mean_diameter_m: %.17g\n", kMagic,
-               static_cast<unsigned long long>(bed.seed), bed.mean_diameter);
-  std::fprintf(f, "# polydispersity: %.17g\n# width_m: %.17g\n# density_kg_m3: %.17g\n",
-               bed.polydispersity, bed.width, bed.density);
-  std::fprintf(f, "# count: %zu\n# columns: %s\n", d.size(), kColumns);
-  for (std::size_t i = 0; i < d.size(); ++i)
-    std::fprintf(f, "%zu %.17g %.17g %.17g\n", i, d.x[i], d.y[i], d.r[i]);
-  const bool ok = std::fflush(f) == 0;
-  std::fclose(f);
-  if (!ok) throw InputError(path, "bed.file", "write failed (disk full?)");
+  std::string text;
+  char line[256];
+  std::snprintf(line, sizeof line, "%s\n# units: SI (m)\n# seed: %llu\n# mean_diameter_m: %.17g\n", kMagic,
+                static_cast<unsigned long long>(bed.seed), bed.mean_diameter);
+  text += line;
+  std::snprintf(line, sizeof line, "# polydispersity: %.17g\n# width_m: %.17g\n# density_kg_m3: %.17g\n",
+                bed.polydispersity, bed.width, bed.density);
+  text += line;
+  std::snprintf(line, sizeof line, "# count: %zu\n# columns: %s\n", d.size(), kColumns);
+  text += line;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    std::snprintf(line, sizeof line, "%zu %.17g %.17g %.17g\n", i, d.x[i], d.y[i], d.r[i]);
+    text += line;
+  }
+  try {
+    io::write_file_atomic(path, text);  // checked, atomic: an earlier bed file survives a failure
+  } catch (const std::runtime_error& e) {
+    throw InputError(path, "bed.file", e.what());
+  }
 }
 
 Bed read_bed(const std::string& path) {

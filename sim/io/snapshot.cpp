@@ -1,5 +1,7 @@
 #include "sim/io/snapshot.hpp"
 
+#include "sim/io/files.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cerrno>
@@ -135,24 +137,10 @@ void write_snapshot(const std::string& path, const FrameView& v) {
   }
   w.bytes(kEnd, sizeof kEnd);
 
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("write_snapshot " + path + ": cannot open " + tmp + ": " +
-                                       std::strerror(errno));
-    out.write(w.data().data(), static_cast<std::streamsize>(w.data().size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw std::runtime_error("write_snapshot " + path + ": write failed (disk full?)");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("write_snapshot " + path + ": rename failed: " + ec.message());
+  try {
+    write_file_atomic(path, w.data().data(), w.data().size());  // checked, atomic (files.hpp)
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error("write_snapshot " + path + ": " + e.what());
   }
 }
 

@@ -1,5 +1,7 @@
 #include "sim/io/vtk.hpp"
 
+#include "sim/io/files.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <cstdint>
@@ -15,24 +17,12 @@ namespace je::io {
 
 namespace {
 
+// every VTK file through the one checked atomic writer (files.hpp), its error naming the format
 void write_atomic_binary(const std::string& path, const std::string& data) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("vtk " + path + ": cannot open " + tmp + ": " + std::strerror(errno));
-    out.write(data.data(), static_cast<std::streamsize>(data.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      throw std::runtime_error("vtk " + path + ": write failed (disk full?)");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("vtk " + path + ": rename failed: " + ec.message());
+  try {
+    write_file_atomic(path, data);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("vtk: ") + e.what());
   }
 }
 

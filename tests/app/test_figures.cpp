@@ -80,15 +80,14 @@ TEST_CASE("study figures: titles and labels from the metric in words, dodged gro
   app::Study s;
   s.metric = "onset.inlet_velocity_m_per_s";
   s.group_by = {"grains.mean_diameter", "fluid.viscosity"};
-  app::CsvTable t;
-  t.header = {"id", "status", "grains.mean_diameter", "fluid.viscosity", "scene.seed", "onset.inlet_velocity_m_per_s",
-              "onset.x_over_H"};
+  app::CsvTable t({"id", "status", "grains.mean_diameter", "fluid.viscosity", "scene.seed",
+                   "onset.inlet_velocity_m_per_s", "onset.x_over_H"});
   int id = 0;
   for (const char* d : {"0.002", "0.003", "0.004"})
     for (const char* nu : {"4e-05", "0.0001"})
       for (int seed = 1; seed <= 3; ++seed)
-        t.rows.push_back({std::to_string(id++), "ok", d, nu, std::to_string(seed),
-                          std::to_string(0.6 + 0.01 * seed + std::atof(d) * 10), std::to_string(0.05 * seed - 0.1)});
+        t.text_row({std::to_string(id++), "ok", d, nu, std::to_string(seed),
+                    std::to_string(0.6 + 0.01 * seed + std::atof(d) * 10), std::to_string(0.05 * seed - 0.1)});
   const auto groups = app::aggregate(s, t);
   const auto figs = app::study_figures(s, t, groups);
   REQUIRE(figs.size() == 2);

@@ -1,6 +1,6 @@
 // Study driver (jeterosion sweep): parsing, case expansion, results files, restart, MPI.
 // Most tests drive sweep_main against a stand-in case binary (a shell script honouring the run
-// contract: results.tsv, summary.json, exit codes) so that they test the driver alone, fast and
+// contract: summary.json, exit codes) so that they test the driver alone, fast and
 // deterministically; one test runs the real `jeterosion run` on a tiny dry-grain scene.
 #include <fcntl.h>
 #include <signal.h>
@@ -69,10 +69,12 @@ r=$(echo "$sets" | tr ' ' '\n' | sed -n 's/^grains.restitution=//p')
 s=$(echo "$sets" | tr ' ' '\n' | sed -n 's/^scene.seed=//p')
 sleep "${JE_FAKE_SLEEP:-0.05}"
 mkdir -p "$out"
-echo '{}' > "$out/summary.json"
-if [ "$r" = "0.9" ]; then printf 'status\tunstable\nsteps\t7\n' > "$out/results.tsv"; exit 3; fi
+if [ "$r" = "0.9" ]; then
+  printf '{"status": "unstable", "exit_code": 3, "timing": {"steps": 7.0}, "scalars": {}}\n' > "$out/summary.json"; exit 3
+fi
 awk -v r="$r" -v s="$s" -v t="$OMP_NUM_THREADS" 'BEGIN {
-  printf "status\tok\nonset.moved\t1\nonset.inlet_velocity_m_per_s\t%.6g\nonset.x_over_H\t%.6g\nwall_time_s\t0.05\nsteps\t100\nthreads\t%s\n", r + 0.01 * s, 0.1 * s, t }' > "$out/results.tsv"
+  printf "{\"status\": \"done\", \"exit_code\": 0, \"timing\": {\"wall_s\": 0.05, \"steps\": 100.0, \"threads\": %s},\n", t
+  printf " \"scalars\": {\"onset.moved\": 1.0, \"onset.inlet_velocity_m_per_s\": %.6g, \"onset.x_over_H\": %.6g}}\n", r + 0.01 * s, 0.1 * s }' > "$out/summary.json"
 )SH");
   fs::permissions(p, fs::perms::owner_all);
   return p;
@@ -86,12 +88,12 @@ std::string tiny_study(const std::string& restitutions, const std::string& seeds
 
 std::map<std::string, std::vector<std::string>> rows_by_id(const CsvTable& t) {
   std::map<std::string, std::vector<std::string>> m;
-  for (auto& r : t.rows) m[r[0]] = r;
+  for (auto& r : t.cells()) m[r[0]] = r;
   return m;
 }
 
 std::string cell(const CsvTable& t, const std::vector<std::string>& r, const std::string& col) {
-  int c = t.column(col);
+  int c = t.index(col);
   return c >= 0 ? r[std::size_t(c)] : "<missing column>";
 }
 
@@ -219,18 +221,32 @@ TEST_CASE("sample statistics and tolerant readers", "[unit]") {
   CHECK(std::isnan(mean_sd({}).mean));
 
   fs::path d = fresh_dir("readers");
-  write(d / "results.tsv", "key\tvalue\nonset.moved\t1\n  onset.time_s \t 0.8 \nbroken line\nonset.x_m\t\n#c\n");
-  auto r = read_results_tsv((d / "results.tsv").string());
+  // a run's summary.json (as `jeterosion run` writes it: null for NaN, whole doubles with ".0")
+  write(d / "summary.json", R"({"status": "steady", "exit_code": 0, "timing": {"wall_s": 1.5, "steps": 120.0,
+    "threads": 2}, "simulated_time_s": 0.25, "scalars": {"onset.moved": 1.0, "onset.time_s": 0.8,
+    "onset.x_m": null, "steady.reached": 1.0}})");
+  auto r = read_run_results(d.string());
+  CHECK(r.at("status") == "done");  // every normal end (exit 0); summary.json's status says which
+  CHECK(r.at("exit_code") == "0");
+  CHECK(r.at("steps") == "120");
+  CHECK(r.at("threads") == "2");
+  CHECK(r.at("wall_time_s") == "1.5");
+  CHECK(r.at("simulated_time_s") == "0.25");
   CHECK(r.at("onset.moved") == "1");
   CHECK(r.at("onset.time_s") == "0.8");
-  CHECK(r.at("onset.x_m") == "nan");  // unknown value
-  CHECK(read_results_tsv((d / "none.tsv").string()).empty());
+  CHECK(r.at("onset.x_m") == "nan");  // null: no value
+  CHECK(read_run_results((d / "none").string()).empty());
+  fs::create_directories(d / "torn");
+  write(d / "torn" / "summary.json", "{\"status\": \"do");
+  CHECK(read_run_results((d / "torn").string()).empty());  // a case killed while writing: no row data
 
-  CsvTable t{{"a", "b"}, {{"x,y", "say \"hi\""}, {"1", ""}}};
-  write_csv_atomic((d / "t.csv").string(), t);
-  CsvTable u = read_csv((d / "t.csv").string());
-  CHECK(u.header == t.header);
-  CHECK(u.rows == t.rows);
+  CsvTable t({"a", "b"});
+  t.text_row({"x,y", "say \"hi\""});
+  t.text_row({"1", ""});
+  t.save((d / "t.csv").string());
+  CsvTable u = CsvTable::read((d / "t.csv").string());
+  CHECK(u.columns() == t.columns());
+  CHECK(u.cells() == t.cells());
   CHECK_FALSE(fs::exists(d / "t.csv.tmp"));
   CHECK(case_is_final("ok", 0));
   CHECK(case_is_final("failed", 3));
@@ -252,32 +268,32 @@ TEST_CASE("local parallel study: one row per case, failures recorded, statistics
   o.quiet = true;
   CHECK(sweep_main(o) == 1);  // the two restitution-0.9 cases end with exit 3
 
-  CsvTable t = read_csv((d / "out/results.csv").string());
-  REQUIRE(t.rows.size() == 6);
-  for (std::size_t i = 0; i < t.rows.size(); ++i) CHECK(t.rows[i][0].rfind("c00" + std::to_string(i), 0) == 0);
+  CsvTable t = CsvTable::read((d / "out/results.csv").string());
+  REQUIRE(t.rows() == 6);
+  for (std::size_t i = 0; i < t.rows(); ++i) CHECK(t.at(i)[0].rfind("c00" + std::to_string(i), 0) == 0);
   auto rows = rows_by_id(t);
   auto& r0 = rows.at("c000_grains.restitution=0.3_scene.seed=1");
   CHECK(cell(t, r0, "status") == "ok");
   CHECK(cell(t, r0, "onset.inlet_velocity_m_per_s") == "0.31");
-  CHECK(cell(t, r0, "onset.time_s") == "nan");  // fixed column absent from this results.tsv
+  CHECK(cell(t, r0, "onset.time_s") == "nan");  // fixed column absent from this summary.json
   auto& r5 = rows.at("c005_grains.restitution=0.9_scene.seed=2");
   CHECK(cell(t, r5, "status") == "failed");
   CHECK(cell(t, r5, "exit_code") == "3");
   CHECK(cell(t, r5, "steps") == "7");
-  CHECK(slurp(d / "out/cases/c000_grains.restitution=0.3_scene.seed=1/results.tsv").find("threads\t3") !=
+  CHECK(slurp(d / "out/cases/c000_grains.restitution=0.3_scene.seed=1/summary.json").find("\"threads\": 3") !=
         std::string::npos);  // OMP_NUM_THREADS = threads per case
 
   // summary.csv: group e = 0.3: metric {0.31, 0.32}: mean 0.315, sd 0.0070711; x/H {0.1, 0.2}
-  CsvTable s = read_csv((d / "out/summary.csv").string());
-  REQUIRE(s.rows.size() == 3);
-  CHECK(s.header[0] == "grains.restitution (-)");
-  CHECK(s.column("onset.inlet_velocity_m_per_s mean (m/s)") >= 0);
-  auto& g0 = s.rows[0];
+  CsvTable s = CsvTable::read((d / "out/summary.csv").string());
+  REQUIRE(s.rows() == 3);
+  CHECK(s.columns()[0] == "grains.restitution (-)");
+  CHECK(s.index("onset.inlet_velocity_m_per_s mean (m/s)") >= 0);
+  auto& g0 = s.at(0);
   CHECK(g0[0] == "0.3");
   CHECK(std::stod(cell(s, g0, "onset.inlet_velocity_m_per_s mean (m/s)")) == Approx(0.315).epsilon(1e-9));
   CHECK(std::stod(cell(s, g0, "onset.inlet_velocity_m_per_s sd (m/s)")) == Approx(0.00707106781).epsilon(1e-6));
   CHECK(std::stod(cell(s, g0, "onset.x_over_H mean (-)")) == Approx(0.15).epsilon(1e-9));
-  CHECK(cell(s, s.rows[2], "ok") == "0");
+  CHECK(cell(s, s.at(2), "ok") == "0");
 
   // A second start finds everything final (ok, or failed with exit 3) and runs nothing.
   const std::string log_before = slurp(d / "out/runs.log");
@@ -306,25 +322,25 @@ TEST_CASE("a study killed with SIGKILL resumes without redoing finished cases", 
   std::size_t rows_at_kill = 0;
   for (int k = 0; k < 400; ++k) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    rows_at_kill = read_csv((out / "results.csv").string()).rows.size();
+    rows_at_kill = CsvTable::read((out / "results.csv").string()).rows();
     if (rows_at_kill >= 1) break;
   }
   kill(pid, SIGKILL);
   int st = 0;
   waitpid(pid, &st, 0);
   REQUIRE(rows_at_kill >= 1);
-  CsvTable before = read_csv((out / "results.csv").string());
-  REQUIRE(before.rows.size() >= 1);
-  REQUIRE(before.rows.size() < 6);
+  CsvTable before = CsvTable::read((out / "results.csv").string());
+  REQUIRE(before.rows() >= 1);
+  REQUIRE(before.rows() < 6);
   std::map<std::string, fs::file_time_type> mtime;
-  for (auto& r : before.rows) mtime[r[0]] = fs::last_write_time(out / "cases" / r[0] / "summary.json");
+  for (auto& r : before.cells()) mtime[r[0]] = fs::last_write_time(out / "cases" / r[0] / "summary.json");
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // an orphaned case would write now
 
   setenv("JE_FAKE_SLEEP", "0.02", 1);
   CHECK(sweep_main(o) == 0);
   unsetenv("JE_FAKE_SLEEP");
-  CsvTable after = read_csv((out / "results.csv").string());
-  REQUIRE(after.rows.size() == 6);
+  CsvTable after = CsvTable::read((out / "results.csv").string());
+  REQUIRE(after.rows() == 6);
   auto rows = rows_by_id(after);
   CHECK(rows.size() == 6);  // each case exactly once
   for (auto& [id, r] : rows) CHECK(cell(after, r, "status") == "ok");
@@ -374,11 +390,11 @@ TEST_CASE("tiny real study with --jobs 2 runs every case with jeterosion run", "
   o.exe = JE_BINARY;
   o.quiet = true;
   const int rc = sweep_main(o);
-  CsvTable t = read_csv((d / "out/results.csv").string());
-  INFO(slurp(d / "out/logs" / (t.rows.empty() ? std::string("x") : t.rows[0][0] + ".log")));
+  CsvTable t = CsvTable::read((d / "out/results.csv").string());
+  INFO(slurp(d / "out/logs" / (t.rows() == 0 ? std::string("x") : t.at(0)[0] + ".log")));
   CHECK(rc == 0);
-  REQUIRE(t.rows.size() == 4);
-  for (auto& r : t.rows) {
+  REQUIRE(t.rows() == 4);
+  for (auto& r : t.cells()) {
     CHECK(cell(t, r, "status") == "ok");
     CHECK(std::stod(cell(t, r, "steps")) > 0);
   }
@@ -389,9 +405,9 @@ TEST_CASE("tiny real study with --jobs 2 runs every case with jeterosion run", "
 // Rows without the wall-time columns (they differ from run to run), sorted (order aside).
 std::vector<std::vector<std::string>> strip_wall_time(const CsvTable& t) {
   std::vector<std::vector<std::string>> rows;
-  for (auto r : t.rows) {
-    for (std::size_t c = t.header.size(); c-- > 0;)
-      if (t.header[c].find("wall_time") != std::string::npos) r.erase(r.begin() + long(c));
+  for (auto r : t.cells()) {
+    for (std::size_t c = t.columns().size(); c-- > 0;)
+      if (t.columns()[c].find("wall_time") != std::string::npos) r.erase(r.begin() + long(c));
     rows.push_back(r);
   }
   std::sort(rows.begin(), rows.end());
@@ -448,10 +464,10 @@ TEST_CASE("the same study under mpirun -n 2 gives the same results.csv as locall
   const std::string err = run_under_mpi(o.study_file, d / "mpi", exe, d / "mpi.txt");
   INFO(slurp(d / "mpi.txt"));
   REQUIRE(err.empty());
-  CsvTable local = read_csv((d / "local/results.csv").string());
-  CsvTable mpi = read_csv((d / "mpi/results.csv").string());
-  CHECK(local.header == mpi.header);
-  REQUIRE(local.rows.size() == 6);
+  CsvTable local = CsvTable::read((d / "local/results.csv").string());
+  CsvTable mpi = CsvTable::read((d / "mpi/results.csv").string());
+  CHECK(local.columns() == mpi.columns());
+  REQUIRE(local.rows() == 6);
   CHECK(strip_wall_time(local) == strip_wall_time(mpi));
   CHECK(fs::exists(d / "mpi/summary.csv"));
   fs::remove_all(d);
@@ -477,9 +493,9 @@ static void quick_study_both_ways(const std::string& name) {
   o.exe = JE_BINARY;
   o.quiet = true;
   CHECK(sweep_main(o) == 0);
-  CsvTable local = read_csv((d / "local/results.csv").string());
-  REQUIRE(local.rows.size() == 8);
-  for (auto& r : local.rows) CHECK(cell(local, r, "status") == "ok");
+  CsvTable local = CsvTable::read((d / "local/results.csv").string());
+  REQUIRE(local.rows() == 8);
+  for (auto& r : local.cells()) CHECK(cell(local, r, "status") == "ok");
   CHECK(fs::exists(d / "local/summary.csv"));
   bool mpi = std::system("command -v mpirun > /dev/null 2>&1") == 0;
 #ifndef JE_HAVE_MPI
@@ -492,8 +508,8 @@ static void quick_study_both_ways(const std::string& name) {
   const std::string err = run_under_mpi(o.study_file, d / "mpi", JE_BINARY, d / "mpi.txt");
   INFO(slurp(d / "mpi.txt"));
   REQUIRE(err.empty());
-  CsvTable m = read_csv((d / "mpi/results.csv").string());
-  CHECK(local.header == m.header);
+  CsvTable m = CsvTable::read((d / "mpi/results.csv").string());
+  CHECK(local.columns() == m.columns());
   CHECK(strip_wall_time(local) == strip_wall_time(m));
 }
 

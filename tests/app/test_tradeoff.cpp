@@ -202,16 +202,16 @@ TEST_CASE("Tradeoff command: Poiseuille ladder through the real binary, CSV and 
   int rc = std::system(cmd.c_str());
   INFO(slurp(d / "log.txt"));
   REQUIRE(rc == 0);
-  auto csv = je::app::read_csv((d / "out" / "tradeoff.csv").string());
-  REQUIRE(csv.rows.size() == 4);  // 3 levels + 1 varied
-  CHECK(csv.column("wall_time_s") >= 0);
-  CHECK(csv.column("steady_quantity_SI_err_rel_pct") >= 0);
-  CHECK(csv.column("steady_quantity_SI_err_rel_pct_vs_richardson") >= 0);
-  const int dxc = csv.column("dx_m");
-  CHECK(std::stod(csv.rows[0][dxc]) == Approx(0.01 / 8));
-  CHECK(std::stod(csv.rows[2][dxc]) == Approx(0.01 / 24));
-  CHECK(csv.rows[3][csv.column("knob")] == "fluid.collision");
-  CHECK(std::stod(csv.rows[2][csv.column("steady_quantity_SI_err_rel_pct")]) == 0);  // the finest is the reference
+  auto csv = je::io::CsvTable::read((d / "out" / "tradeoff.csv").string());
+  REQUIRE(csv.rows() == 4);  // 3 levels + 1 varied
+  CHECK(csv.index("wall_time_s") >= 0);
+  CHECK(csv.index("steady_quantity_SI_err_rel_pct") >= 0);
+  CHECK(csv.index("steady_quantity_SI_err_rel_pct_vs_richardson") >= 0);
+  const int dxc = csv.index("dx_m");
+  CHECK(std::stod(csv.at(0)[dxc]) == Approx(0.01 / 8));
+  CHECK(std::stod(csv.at(2)[dxc]) == Approx(0.01 / 24));
+  CHECK(csv.at(3)[csv.index("knob")] == "fluid.collision");
+  CHECK(std::stod(csv.at(2)[csv.index("steady_quantity_SI_err_rel_pct")]) == 0);  // the finest is the reference
   auto js = slurp(d / "out" / "summary.json");
   CHECK(js.find("\"recommendation\"") != std::string::npos);
   CHECK(js.find("\"richardson\"") != std::string::npos);
@@ -260,12 +260,12 @@ record = 2
   INFO(slurp(d / "log.txt"));
   REQUIRE(rc == 0);
   REQUIRE(fs::exists(d / "out" / "bed.txt"));
-  auto csv = je::app::read_csv((d / "out" / "tradeoff.csv").string());
-  REQUIRE(csv.rows.size() == 2);
+  auto csv = je::io::CsvTable::read((d / "out" / "tradeoff.csv").string());
+  REQUIRE(csv.rows() == 2);
   // both levels read the bed file and see the same grains
   std::string grains[2];
   for (int k = 0; k < 2; ++k) {
-    auto case_dir = d / "out" / "cases" / csv.rows[k][0];
+    auto case_dir = d / "out" / "cases" / csv.at(k)[0];
     auto summary = slurp(case_dir / "summary.json");
     CHECK(summary.find("grains.bed=") != std::string::npos);
     auto pos = summary.find("\"count\":");
@@ -273,6 +273,6 @@ record = 2
     grains[k] = summary.substr(pos, 14);
   }
   CHECK(grains[0] == grains[1]);
-  CHECK(std::stod(csv.rows[1][csv.column("cells_per_reference_length")]) == Approx(8).epsilon(0.05));
+  CHECK(std::stod(csv.at(1)[csv.index("cells_per_reference_length")]) == Approx(8).epsilon(0.05));
   fs::remove_all(d);
 }

@@ -115,9 +115,8 @@ velocity = [-0.5, 0.0]
   while (!s.finished()) s.step();
   s.check_health();
   io::Json r = s.results();
-  const std::string js = r.dump();
-  INFO(js);
-  CHECK(js.find("\"left_domain_count\": 1") != std::string::npos);
+  INFO(io::to_text(r));
+  CHECK(r["grains"]["left_domain_count"] == 1);
   // the fluid the grain's cells held is returned to the lattice or leaves through the outlet:
   // the lattice stays near its initial mass
   CHECK(std::abs(s.total_fluid_mass() / m0 - 1) < 0.02);

@@ -1,0 +1,221 @@
+// The study's case runner: each case is one `jeterosion run` child process in its own folder
+// (fork + exec), at most --jobs at once; a finished case's row is read from its summary.json.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+#include <thread>
+
+#include "app/sweep_parts.hpp"
+#include "sim/io/json.hpp"
+
+extern char** environ;
+
+namespace je::app {
+namespace fs = std::filesystem;
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] Stop requests
+// ---------------------------------------------------------------------------------------
+namespace {
+volatile sig_atomic_t g_stop = 0;
+extern "C" void on_stop_signal(int) { g_stop = 1; }
+}  // namespace
+
+SignalGuard::SignalGuard() {
+  g_stop = 0;
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
+}
+SignalGuard::~SignalGuard() {
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
+}
+bool stop_requested() { return g_stop != 0; }
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] A run's results from its summary.json
+// ---------------------------------------------------------------------------------------
+namespace {
+std::string json_cell(const io::Json& v) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
+  if (v.is_number_integer()) return std::to_string(v.get<long long>());
+  if (v.is_number()) {
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) return "nan";
+    char b[40];  // a whole number (steps written as a double) in full, others with 9 digits
+    std::snprintf(b, sizeof b, d == std::floor(d) && std::abs(d) < 1e15 ? "%.0f" : "%.9g", d);
+    return b;
+  }
+  return "nan";  // null (a non-finite number), or a structure where a scalar was expected
+}
+}  // namespace
+
+std::map<std::string, std::string> read_run_results(const std::string& run_dir) {
+  std::map<std::string, std::string> m;
+  const std::string path = run_dir + "/summary.json";
+  if (!fs::is_regular_file(path)) return m;
+  io::Json j;
+  try {
+    j = io::read_json(path);
+  } catch (const std::exception&) {
+    return m;
+  }
+  if (!j.is_object()) return m;
+  const int code = j.contains("exit_code") && j["exit_code"].is_number() ? j["exit_code"].get<int>() : -1;
+  if (j.contains("status")) m["status"] = code == 0 ? std::string("done") : json_cell(j["status"]);
+  if (code >= 0) m["exit_code"] = std::to_string(code);
+  auto put = [&](const char* key, const char* pointer) {
+    const io::Json::json_pointer p(pointer);
+    if (j.contains(p)) m[key] = json_cell(j.at(p));
+  };
+  put("wall_time_s", "/timing/wall_s");
+  put("steps", "/timing/steps");
+  put("threads", "/timing/threads");
+  put("simulated_time_s", "/simulated_time_s");
+  if (j.contains("scalars") && j["scalars"].is_object())
+    for (auto& [k, v] : j["scalars"].items()) m[k] = json_cell(v);
+  return m;
+}
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] Child processes
+// ---------------------------------------------------------------------------------------
+// Environment of a case: ours, minus MPI launcher variables (a case is a plain process, the
+// same under mpirun as locally), with OMP_NUM_THREADS fixed.
+std::vector<std::string> child_environment(int threads) {
+  std::vector<std::string> env;
+  for (char** e = environ; e && *e; ++e) {
+    std::string v(*e);
+    if (v.rfind("OMP_NUM_THREADS=", 0) == 0 || v.rfind("OMPI_", 0) == 0 || v.rfind("PMIX_", 0) == 0 ||
+        v.rfind("PMI_", 0) == 0)
+      continue;
+    env.push_back(v);
+  }
+  env.push_back("OMP_NUM_THREADS=" + std::to_string(threads));
+  return env;
+}
+
+// fork + exec (not posix_spawn) for PR_SET_PDEATHSIG: if the sweep dies (SIGKILL, node
+// failure) its cases die with it, so a restarted sweep never races an orphaned run over the
+// same case folder. Only async-signal-safe calls between fork and exec.
+pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const std::vector<std::string>& env,
+            const std::string& log_path) {
+  std::vector<char*> argv, envp;
+  argv.push_back(const_cast<char*>(exe.c_str()));
+  for (auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  for (auto& e : env) envp.push_back(const_cast<char*>(e.c_str()));
+  envp.push_back(nullptr);
+  const pid_t parent = getpid();
+  std::fflush(nullptr);
+  pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
+  if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(137);
+    int in = open("/dev/null", O_RDONLY);
+    if (in >= 0) dup2(in, 0);
+    int lg = open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (lg >= 0) { dup2(lg, 1); dup2(lg, 2); }
+    struct sigaction sa {};
+    sa.sa_handler = SIG_DFL;
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+    execve(exe.c_str(), argv.data(), envp.data());
+    const char msg[] = "jeterosion: exec of the case binary failed\n";
+    if (write(2, msg, sizeof msg - 1) < 0) {
+      // stderr is gone: nothing left to tell, the exit code 127 still reports the failure
+    }
+    _exit(127);
+  }
+  return pid;
+}
+
+// ---------------------------------------------------------------------------------------
+// [SECTION] Scheduler
+// ---------------------------------------------------------------------------------------
+std::vector<std::string> Runner::make_row(const Case& c, int exit_code, double wall_s) const {
+  // Also read for failed runs: an unstable run still reports steps and wall time. The folder
+  // was emptied before launch, so the file is this run's own.
+  auto res = read_run_results(case_dir(c));
+  const bool ok = exit_code == 0 && !res.empty();
+  std::vector<std::string> row;
+  for (auto& col : columns) {
+    if (col == "case_id") { row.push_back(c.id); continue; }
+    if (col == "status") { row.push_back(ok ? "ok" : "failed"); continue; }
+    if (col == "exit_code") { row.push_back(std::to_string(exit_code)); continue; }
+    if (col == "case_wall_time_s") {
+      char b[32];
+      std::snprintf(b, sizeof b, "%.3f", wall_s);
+      row.push_back(b);
+      continue;
+    }
+    bool grid = false;
+    for (std::size_t a = 0; a < study.grid.size(); ++a)
+      if (study.grid[a].key == col) { row.push_back(grid_value_label(c.values[a])); grid = true; break; }
+    if (grid) continue;
+    auto it = res.find(col);
+    row.push_back(it == res.end() ? "nan" : it->second);
+  }
+  return row;
+}
+
+bool Runner::run(const std::vector<const Case*>& cases,
+                 const std::function<void(const Case&, std::vector<std::string>)>& done,
+                 const std::function<void()>& poll) {
+  struct Running { pid_t pid; const Case* c; std::chrono::steady_clock::time_point t0; };
+  std::vector<Running> running;
+  std::size_t next = 0;
+  bool forwarded = false;
+  const std::size_t jobs = std::size_t(std::max(1, opt.jobs));
+  while ((next < cases.size() && !stop_requested()) || !running.empty()) {
+    while (!stop_requested() && running.size() < jobs && next < cases.size()) {
+      const Case& c = *cases[next++];
+      std::error_code ec;
+      fs::remove_all(case_dir(c), ec);  // a case killed mid-run is redone from a clean folder
+      std::vector<std::string> args = {"run", study.base_scene, "--out", case_dir(c)};
+      for (auto& o : case_overrides(study, c)) { args.push_back("--set"); args.push_back(o); }
+      args.insert(args.end(), {"--threads", std::to_string(opt.threads_per_case), "--force", "--quiet"});
+      running.push_back({spawn(exe, args, env, out + "/logs/" + c.id + ".log"), &c, std::chrono::steady_clock::now()});
+    }
+    if (stop_requested() && !forwarded) {  // Ctrl-C reaches the children through the terminal; kill -INT does not
+      for (auto& r : running) kill(r.pid, SIGINT);
+      forwarded = true;
+    }
+    bool reaped = false;
+    for (std::size_t i = 0; i < running.size();) {
+      int st = 0;
+      pid_t p = waitpid(running[i].pid, &st, WNOHANG);
+      if (p == running[i].pid) {
+        int code = WIFEXITED(st) ? WEXITSTATUS(st) : WIFSIGNALED(st) ? 128 + WTERMSIG(st) : 1;
+        double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - running[i].t0).count();
+        const Case& c = *running[i].c;
+        running.erase(running.begin() + long(i));
+        reaped = true;
+        if (stop_requested() && code != 0) continue;  // interrupted: not a result; redone on restart
+        done(c, make_row(c, code, wall));
+      } else {
+        ++i;
+      }
+    }
+    if (poll) poll();
+    if (!reaped) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return !stop_requested();
+}
+
+}  // namespace je::app
