@@ -111,6 +111,16 @@ class MovingGrains {
   std::size_t covered_cells(std::size_t grain) const { return covered_[grain].size(); }
   std::size_t bytes_allocated() const;
 
+  // The state a restart needs (sim/io/checkpoint.hpp); links_ is rebuilt on request.
+  template <class A>
+  void checkpoint(A& a) {
+    a(owner_, covered_, scratch_, grain_links_, clipped_, warned_, dirty_, todo_, relink_, full_, mark_, same_,
+      built_x_, built_y_, built_r_, margin_, link_x_, link_y_, released_, prev_x_, prev_y_, last_ux_, last_uy_,
+      last_omega_, prev_ux_, prev_uy_, prev_omega_, pending_.fx, pending_.fy, pending_.tz, n_links_, warnings_,
+      rebuilt_);
+    links_stale_ = true;
+  }
+
  private:
   void rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool first);
   bool cover_of(std::size_t b, const BodyMotion& m, const std::uint8_t* flags);

@@ -28,6 +28,11 @@ class CellList {
   std::span<const Pair> pairs() const { return pairs_; }
   std::size_t bytes_allocated() const;
 
+  template <class A>
+  void checkpoint(A& a) {  // restart (sim/io/checkpoint.hpp); per_thread_ is scratch
+    a(cell_of_, cell_start_, sorted_, pairs_);
+  }
+
  private:
   std::vector<std::uint32_t> cell_of_, cell_start_, sorted_;
   std::vector<std::vector<Pair>> per_thread_;

@@ -76,6 +76,14 @@ class DemSolver {
   std::size_t rebuild_count() const { return rebuilds_; }
   std::size_t bytes_allocated() const;
 
+  // The state a restart needs (sim/io/checkpoint.hpp): the pair list with its history, the
+  // positions of the last rebuild and the per-pair / per-disk buffers (config is rebuilt).
+  template <class A>
+  void checkpoint(A& a) {
+    a(cells_, xb_, yb_, csr_start_, csr_, pfx_, pfy_, pti_, ptj_, fcx_, fcy_, tcz_, ke_blocks_, xi_, wall_xi_,
+      skin_, force_rebuild_, rebuilds_, stats_);
+  }
+
  private:
   template <class Law>
   void contacts_impl(double dt);

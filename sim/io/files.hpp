@@ -16,6 +16,7 @@ void append_file(const std::string& path, const std::string& text);
 class CsvTable {
  public:
   // column names carry units, e.g. {"h_m", "u_m_m_per_s"}; comment lines start with '#'
+  CsvTable() = default;  // filled by a checkpoint read (restart)
   explicit CsvTable(std::vector<std::string> columns) : columns_(std::move(columns)) {}
   void comment(const std::string& c) { comments_.push_back(c); }
   void row(const std::vector<double>& values);
@@ -32,6 +33,11 @@ class CsvTable {
   }
   const std::vector<std::string>& columns() const { return columns_; }
   void save(const std::string& path) const { write_file_atomic(path, str()); }
+
+  template <class A>
+  void checkpoint(A& a) {  // restart (sim/io/checkpoint.hpp)
+    a(columns_, comments_, data_);
+  }
 
  private:
   std::vector<std::string> columns_, comments_;

@@ -32,6 +32,10 @@ void write_vtp(const std::string& path, const FrameView& v);
 struct PvdEntry {
   double time_s = 0;
   std::string file;  // relative to the .pvd's folder
+  template <class A>
+  void checkpoint(A& a) {
+    a(time_s, file);
+  }
 };
 void write_pvd(const std::string& path, const std::vector<PvdEntry>& entries);
 
@@ -41,6 +45,11 @@ class VtkSeries {
   // Writes the fluid file when the view has fields and the disk file when it has disks.
   void write(const FrameView& v, int index);
   const std::string& dir() const { return dir_; }
+
+  template <class A>
+  void checkpoint(A& a) {  // restart: the .pvd collections go on with the entries written so far
+    a(fluid_, grains_);
+  }
 
  private:
   std::string dir_;

@@ -126,6 +126,10 @@ class DomainBoundary {
   std::size_t outlet_links() const { return outlets_.size(); }
   std::size_t inlet_count() const { return n_inlets_; }
   std::size_t bytes_allocated() const;
+  template <class A>
+  void checkpoint(A& a) {  // restart (sim/io/checkpoint.hpp): the convective outlet's memory
+    a(outlet_started_, outlet_prev_);
+  }
 
  private:
   struct Link {          // bounce-back: src_opp(q)[to] = src_q[from] + coef

@@ -56,6 +56,11 @@ class FirstMotionDetector {
   bool done() const { return movers_.size() >= keep_; }
   std::size_t grain_count() const { return x0_.size(); }
 
+  template <class A>
+  void checkpoint(A& a) {  // restart (sim/io/checkpoint.hpp)
+    a(x0_, y0_, thr2_, d_, run_, onset_, recorded_, movers_);
+  }
+
  private:
   std::vector<double> x0_, y0_, thr2_, d_;
   std::vector<unsigned> run_;          // consecutive checks above threshold

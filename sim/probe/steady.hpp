@@ -33,6 +33,11 @@ class SteadyDetector {
   double last_value() const { return last_; }
   double relative_change() const { return change_; }    // spread / |q| over the last window
 
+  template <class A>
+  void checkpoint(A& a) {  // restart (sim/io/checkpoint.hpp)
+    a(s_, steady_, t_steady_, last_, change_);
+  }
+
  private:
   double tol_, window_;
   std::size_t min_samples_;

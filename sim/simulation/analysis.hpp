@@ -69,6 +69,15 @@ class Analysis {
   const std::vector<std::pair<std::string, double>>& scalars() const { return scalars_; }
   void add_scalar(const std::string& key, double v) { scalars_.push_back({key, v}); }  // after results()
 
+  // The state a restart needs (sim/io/checkpoint.hpp): series, tables, onset tracker.
+  template <class A>
+  void checkpoint(A& a) {
+    a(fx_, fy_, fr_, sx_, sy_, sr_, prominent_fixed_, prominent_grains_, surface_ids_, surface_fixed_,
+      surface_grains_, cand_, edge_margin_, cx_, cy_, surface_x_, surface_top_, leading_, leading_time_,
+      onset_check_every_, last_onset_check_, series_, tables_, scalars_, track_);
+    if (onset_) a(*onset_);
+  }
+
  private:
   void free_jet(const FluidFields& f, io::Json& out);
   void impinging(const FluidFields& f, const std::vector<double>* fx, const std::vector<double>* fy, io::Json& out);

@@ -190,6 +190,21 @@ struct FluidPart final : FluidBase {
   const std::uint8_t* flags() const override { return lat.flags(); }
   int nx() const override { return lat.nx(); }
   int ny() const override { return lat.ny(); }
+  void checkpoint(io::Archive& a) override {
+    std::uint64_t n = lat.cells_with_halo(), bytes = sizeof(T);
+    const std::uint64_t want_n = n, want_bytes = bytes;
+    a(n, bytes);
+    if (n != want_n || bytes != want_bytes)
+      throw std::runtime_error("checkpoint lattice differs from this scene's (cells or precision)");
+    // the post-collision populations f* are the state (Lattice<T> contract); the other copy is
+    // overwritten by the next stream_collide before anything reads it (the restart test
+    // compares every byte of the state after the restart with the straight run's)
+    for (int q = 0; q < lbm::kQ; ++q) a.raw(lat.src(q), n * sizeof(T));
+    a.raw(lat.flags(), n);
+    a(grain_motion.x, grain_motion.y, grain_motion.ux, grain_motion.uy, grain_motion.omega, grain_motion.r);
+    a(grain_forces.fx, grain_forces.fy, grain_forces.tz, inlet_lu, boundary);
+    if (grains) a(*grains);
+  }
 };
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include "sim/core/scale.hpp"
 #include "sim/dem/disks.hpp"
+#include "sim/io/checkpoint.hpp"
 #include "sim/lbm/guard.hpp"
 #include "sim/scene/spec.hpp"
 #include "sim/simulation/simulation.hpp"
@@ -36,6 +37,9 @@ struct FluidBase {
   virtual const std::uint8_t* flags() const = 0;
   virtual int nx() const = 0;
   virtual int ny() const = 0;
+  // Restart (checkpoint.cpp): populations (the post-collision copy, in the run's precision),
+  // cell flags and the moving-grain coupling state; static links are rebuilt by construction.
+  virtual void checkpoint(io::Archive& a) = 0;
   std::vector<double> fixed_fx, fixed_fy;  // SI per unit depth, momentum exchange on fixed disks
   std::vector<std::string> warnings;
 };

@@ -50,6 +50,11 @@ const std::vector<StageInfo>& stage_table();
 // The plan a scene gets (names), without building anything: `jeterosion check`.
 std::vector<std::string> planned_stages(const scene::SceneSpec& s);
 
+// 64-bit fingerprint of the resolved scene: every key that changes the simulated state or the
+// series (not the file name and bed paths (the bed's disks are compared instead), not
+// scene.duration, so a run may be continued longer, not the look of frames).
+std::uint64_t scene_fingerprint(const scene::SceneSpec& s);
+
 class Simulation {
  public:
   explicit Simulation(scene::SceneSpec spec);
@@ -97,6 +102,21 @@ class Simulation {
   double total_fluid_mass() const;
   double fixed_force_x() const;  // total momentum-exchange force on fixed disks (N/m)
   double fixed_force_y() const;
+
+  // Restart (checkpoint.cpp): the whole state later steps read (populations, flags, grains,
+  // DEM contact history and pair list, coupling covers and links, onset tracker, series,
+  // steady detector, step and time), written atomically to `path` with `app_state` (the
+  // driver's own bytes: output counters). read_checkpoint() restores it into a Simulation
+  // freshly built from the same resolved scene and returns app_state; a checkpoint of another
+  // scene (scene_fingerprint, the built disks), a truncated or corrupt file is refused with
+  // InputError (path, "--restart", why) before any state is touched; only a checkpoint of
+  // another state layout (another build) fails midway: then discard this Simulation.
+  struct CheckpointCost {
+    std::size_t bytes = 0;
+    double seconds = 0;  // serialise + write + rename
+  };
+  CheckpointCost write_checkpoint(const std::string& path, const std::string& app_state);
+  std::string read_checkpoint(const std::string& path);
 
   struct Impl;
 
