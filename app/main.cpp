@@ -58,6 +58,11 @@ int main(int argc, char** argv) {
   r->add_flag("--force", run.force, "replace an existing output folder");
   r->add_flag("--movie", run.movie, "assemble the frames into an MP4 with ffmpeg at the end");
   r->add_flag("--quiet", run.quiet, "no progress or tables");
+  r->add_option("--restart", run.restart,
+                 "continue a run from its checkpoint (RUNDIR/checkpoints/latest.jeck or last_good.jeck); the scene "
+                 "and --set options must be the run's; outputs go on in RUNDIR unless --out names another folder");
+  r->add_flag("--checkpoints,!--no-checkpoints", run.checkpoints,
+              "write RUNDIR/checkpoints/latest.jeck at every output (default on)");
   r->footer(kExitCodes);
 
   je::app::RunOptions chk;

@@ -59,6 +59,9 @@ int run_main(const RunOptions& o) {
   if (o.threads > 0) omp_set_num_threads(o.threads);
   std::unique_ptr<sim::Simulation> sim;
   std::string out;
+  std::optional<io::VtkSeries> vtk;
+  LoopState restored;  // --restart: the output loop's counters at the checkpoint
+  bool in_place = false;
   try {
     auto spec = scene::load_scene(o.scene, o.overrides);
     if (spec.output.frames.size() && !spec.has(scene::Effect::Fluid))
@@ -76,7 +79,7 @@ int run_main(const RunOptions& o) {
       // validate and print; build nothing (no bed is generated, no lattice allocated)
       std::printf("scene %s (%s)\n%s", spec.name.c_str(), o.scene.c_str(), units::format_table(pre).c_str());
       for (auto& w : pre.warnings) std::fprintf(stderr, "  warning: %s\n", w.c_str());
-      print_grain_count(spec);
+      const double grains = print_grain_count(spec);
       print_snapping(spec);
       std::printf("memory estimate: %s (lattice %s, fields %s, coupling %s, DEM %s); available: %s\n",
                   units::format_bytes(pre.memory.total()).c_str(), units::format_bytes(pre.memory.lattice).c_str(),
@@ -87,6 +90,7 @@ int run_main(const RunOptions& o) {
       } catch (const InputError& e) {
         throw scene::located(spec, e);
       }
+      print_checkpoint_estimate(spec, pre, grains);
       std::printf("step plan (effects: %s)\n", spec.effects.joined().c_str());
       for (auto& n : sim::planned_stages(spec)) std::printf("  %s\n", n.c_str());
       std::printf("%s", format_prediction(predict_scene_cost(spec, omp_get_max_threads())).c_str());  // cost_model.hpp
@@ -99,8 +103,12 @@ int run_main(const RunOptions& o) {
       throw scene::located(spec, e);
     }
     if (!o.quiet) std::printf("%s", format_prediction(predict_scene_cost(spec, omp_get_max_threads())).c_str());
-    out = o.out.empty() ? "out/" + spec.name : o.out;
-    validate_out(out, o.force);
+    // --restart RUNDIR/checkpoints/X.jeck goes on in RUNDIR (unless --out names another folder)
+    const std::string rundir = o.restart.empty() ? "" : restart_folder(o.restart);
+    out = !o.out.empty() ? o.out : !rundir.empty() ? rundir : "out/" + spec.name;
+    std::error_code ec;
+    in_place = !rundir.empty() && std::filesystem::equivalent(out, rundir, ec);
+    if (!in_place) validate_out(out, o.force);
     try {
       sim = std::make_unique<sim::Simulation>(spec);
     } catch (const InputError& e) {
@@ -131,6 +139,8 @@ int run_main(const RunOptions& o) {
                    out.c_str());
       return kUnstable;
     }
+    // refused (exit 2, nothing written) when it is another scene's, damaged or unreadable
+    const std::string loop_bytes = o.restart.empty() ? "" : sim->read_checkpoint(o.restart);
     if (!o.quiet) {
       std::printf("scene %s (%s)\n", spec.name.c_str(), o.scene.c_str());
       std::printf("%s", units::format_table(sim->units()).c_str());  // notes included, printed once
@@ -143,7 +153,13 @@ int run_main(const RunOptions& o) {
       std::fflush(stdout);
       for (auto& w : run_warnings(*sim)) std::fprintf(stderr, "  warning: %s\n", w.c_str());  // preflight's and the build's
     }
-    prepare_out(out, o.force, o.scene);
+    if (!in_place) prepare_out(out, o.force, o.scene);
+    if (!o.restart.empty()) {
+      restored.load(loop_bytes, o.restart, vtk, out + "/vtk");
+      if (in_place) drop_outputs_from(out, restored.frame_index);
+      std::printf("restart: from %s at t = %.6g s (step %llu); outputs go on in %s/ from frame %d\n", o.restart.c_str(),
+                  sim->time(), (unsigned long long)sim->steps(), out.c_str(), restored.frame_index);
+    }
   } catch (const InputError& e) {
     // a check below the scene parser (dem/, coupling/) knows the key but not the file: name it
     print_input_error(e.where.empty() ? InputError(o.scene, e.key, e.what()) : e);
@@ -155,7 +171,6 @@ int run_main(const RunOptions& o) {
   Progress prog;
   prog.quiet = o.quiet;
   FrameWriter frames;
-  std::optional<io::VtkSeries> vtk;
   const auto& spec = sim->spec();
   const double every = spec.output.every > 0 ? spec.output.every : spec.duration;
   double next_out = 0;
@@ -206,9 +221,23 @@ int run_main(const RunOptions& o) {
     else frames.write(*sim, out);  // same index as the snapshot: render RUNDIR reproduces it
     announce_onset();
   };
+  Checkpoints checkpoints;
+  checkpoints.enabled = o.checkpoints;
+  const bool restarted = !o.restart.empty();
+  if (restarted) {
+    frames.index = restored.frame_index;
+    frames.last_steps = restored.last_frame_steps;
+    next_out = restored.next_out;
+    have_last_good = restored.have_last_good;
+    last_good_time = restored.last_good_time;
+    onset_announced = restored.onset_announced;
+    series_files.sync(out, sim->series());  // the series as at the checkpoint: no row twice, none lost
+  }
   try {
-    output();
-    next_out = every;
+    if (!restarted) {
+      output();
+      next_out = every;
+    }
     while (!sim->finished()) {
       if (g_interrupted) {
         status = "interrupted";
@@ -219,12 +248,16 @@ int run_main(const RunOptions& o) {
       if (sim->time() >= next_out - 0.5 * sim->dt()) {
         output();
         next_out += every;
+        bool good = false;  // last_good.jesnap (and last_good.jeck) written now
         if (spec.has(scene::Effect::Fluid) && sim->time() - last_good_time > 0.1 * spec.duration) {
           // output() has just passed the guard: this state is good
           io::write_snapshot(out + "/snapshots/last_good.jesnap", sim->view());
           have_last_good = true;
           last_good_time = sim->time();
+          good = true;
         }
+        const LoopState now{frames.index, frames.last_steps, next_out, have_last_good, last_good_time, onset_announced};
+        checkpoints.write(*sim, out, now, vtk ? &*vtk : nullptr, good);
       }
       prog.update(*sim);
     }
@@ -329,6 +362,7 @@ int run_main(const RunOptions& o) {
   summary["scene"] = scene_echo(spec);
   summary["units"] = units_json(sim->units());
   summary["stop_reason"] = stop_reason;
+  if (restarted) summary["restarted_from"] = o.restart;
   summary["warnings"] = run_warnings(*sim);
   {
     auto notes = sim->units().notes;
@@ -342,6 +376,9 @@ int run_main(const RunOptions& o) {
   timing["stages_s"] = sim->plan().total_seconds();
   timing["frames_s"] = frames.seconds;
   timing["png_s"] = frames.png_seconds;
+  timing["checkpoint_s"] = checkpoints.seconds;
+  timing["checkpoint_writes"] = checkpoints.writes;
+  timing["checkpoint_bytes"] = double(checkpoints.bytes);
   timing["frames_share"] = wall > 0 ? frames.seconds / wall : 0.0;
   timing["steps"] = double(sim->steps());
   timing["threads"] = omp_get_max_threads();
@@ -399,6 +436,10 @@ int run_main(const RunOptions& o) {
     }
   }
   if (!o.quiet) print_breakdown(*sim, frames.seconds, wall);
+  if (!o.quiet && checkpoints.writes)
+    std::printf("  %-24s %9.3f s  %5.1f %%  (%d writes of %s, RUNDIR/checkpoints/)\n", "output.checkpoint",
+                checkpoints.seconds, wall > 0 ? 100 * checkpoints.seconds / wall : 0, checkpoints.writes,
+                units::format_bytes(double(checkpoints.bytes)).c_str());
   if (have_results) print_results(*sim, results_text, stop_reason);
   int movie_code = kOk;
   if (o.movie && !spec.output.frames.empty()) {

@@ -20,6 +20,8 @@ struct RunOptions {
   bool movie = false;
   bool quiet = false;
   bool check_only = false;           // `jeterosion check`
+  std::string restart;               // --restart CHECKPOINT: continue that run
+  bool checkpoints = true;           // RUNDIR/checkpoints/latest.jeck at every output
 };
 
 int run_main(const RunOptions& o);

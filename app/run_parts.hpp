@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,7 @@
 #include "render/png.hpp"
 #include "sim/io/files.hpp"
 #include "sim/io/json.hpp"
+#include "sim/io/vtk.hpp"
 #include "sim/simulation/simulation.hpp"
 
 namespace je::app::run_parts {
@@ -170,6 +172,34 @@ struct FrameWriter {
   }
 };
 
+// ---- run_checkpoint.cpp: the output loop's own state, saved with each checkpoint so a
+// restarted run numbers its frames, snapshots and .pvd entries on from where it left off.
+struct LoopState {
+  int frame_index = 0;
+  std::uint64_t last_frame_steps = ~std::uint64_t(0);
+  double next_out = 0;
+  bool have_last_good = false;
+  double last_good_time = -1;
+  bool onset_announced = false;
+  std::string save(io::VtkSeries* vtk) const;
+  // throws InputError(path, "--restart", ...); vtk is created (in vtk_dir) when the run had one
+  void load(const std::string& bytes, const std::string& path, std::optional<io::VtkSeries>& vtk,
+            const std::string& vtk_dir);
+};
+// RUNDIR of RUNDIR/checkpoints/NAME.jeck when RUNDIR is a run folder (has the marker), else "".
+std::string restart_folder(const std::string& checkpoint);
+// Removes the numbered outputs (frames, snapshots, vtk) from `index` on and the final_ frames.
+void drop_outputs_from(const std::string& out, int index);
+struct Checkpoints {
+  bool enabled = true;
+  std::size_t bytes = 0;  // size of the last one
+  double seconds = 0;     // all writes (serialise, write, rename; last_good copy)
+  int writes = 0;
+  void write(sim::Simulation& sim, const std::string& out, const LoopState& st, io::VtkSeries* vtk, bool last_good);
+};
+// `check`: size and cost of the checkpoints (grains: the count check prints).
+void print_checkpoint_estimate(const scene::SceneSpec& s, const units::Preflight& p, double grains);
+
 // ---- run_report.cpp
 io::Json units_json(const units::Preflight& p);
 io::Json scene_echo(const scene::SceneSpec& s);
@@ -188,7 +218,7 @@ bool is_note(const std::string& w);
 std::vector<std::string> build_notes(const sim::Simulation& sim);
 std::vector<std::string> run_warnings(const sim::Simulation& sim);
 double generated_bed_estimate(const scene::SceneSpec& s);
-void print_grain_count(const scene::SceneSpec& s);
+double print_grain_count(const scene::SceneSpec& s);  // returns the (estimated) grain count
 void print_snapping(const scene::SceneSpec& s);
 
 }  // namespace je::app::run_parts

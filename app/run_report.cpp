@@ -232,7 +232,8 @@ double generated_bed_estimate(const scene::SceneSpec& s) {
   return 0.85 * s.lx * s.grains.bed_height / area;
 }
 
-void print_grain_count(const scene::SceneSpec& s) {
+double print_grain_count(const scene::SceneSpec& s) {
+  double n = 0;
   const bool generated = s.grains.mean_diameter > 0 && s.grains.bed_file.empty();
   auto estimate_line = [&](const char* what, std::size_t explicit_n) {
     std::printf("%s: about %.0f (estimated from the generated bed's area %.4g x %.4g m and its sizes: mean diameter "
@@ -241,11 +242,14 @@ void print_grain_count(const scene::SceneSpec& s) {
                 s.grains.polydispersity, explicit_n ? ", plus the explicit entries" : "");
   };
   if (s.has(scene::Effect::Grains)) {
-    if (generated)
+    if (generated) {
       estimate_line("grains", s.grains.list.size());
-    else  // a bed file and/or [[grain]] entries: counted (no generation on this path)
-      std::printf("grains: %zu (%s)\n", sim::load_grains(s).size(),
+      n = generated_bed_estimate(s) + double(s.grains.list.size());
+    } else {  // a bed file and/or [[grain]] entries: counted (no generation on this path)
+      n = double(sim::load_grains(s).size());
+      std::printf("grains: %.0f (%s)\n", n,
                   s.grains.bed_file.empty() ? "[[grain]] entries" : ("bed file " + s.grains.bed_file).c_str());
+    }
   }
   if (s.has(scene::Effect::Obstacles)) {
     if (s.obstacle_bed.empty() && s.grains.mean_diameter > 0 && !s.has(scene::Effect::Grains))
@@ -254,6 +258,7 @@ void print_grain_count(const scene::SceneSpec& s) {
       std::printf("fixed disks: %zu (%s)\n", sim::load_fixed_disks(s).size(),
                   s.obstacle_bed.empty() ? "[[obstacle]] entries" : ("bed file " + s.obstacle_bed).c_str());
   }
+  return n;
 }
 
 // `check`: the lattice has whole cells; the run snaps the domain to them (sim/simulation), and
