@@ -86,17 +86,19 @@ void Checkpoints::write(sim::Simulation& sim, const std::string& out, const Loop
 
 void print_checkpoint_estimate(const scene::SceneSpec& s, const units::Preflight& p, double grains) {
   // populations (one copy of 9 per cell with halo, the run's precision) + flags + about 2.5 kB
-  // per grain (state, contact history, cover cells and links: 2.3 kB measured on erosion_onset)
+  // per grain (state, contact history, cover cells and links, series: 2.3 kB measured on a 58-grain
+  // bed, 2.4 kB on erosion_onset's)
   const double cells = s.has(scene::Effect::Fluid) ? double(p.nx + 2) * double(p.ny + 2) : 0;
   const double real = s.fluid.precision == scene::Precision::Float ? 4 : 8;
   const double bytes = cells * (9 * real + 1) + grains * 2500;
   const double every = s.output.every > 0 ? s.output.every : s.duration;
   const double writes = std::floor(s.duration / every + 1e-9);
   std::printf("checkpoints: about %s each (populations %s, grains %s), written at every output (%.0f writes), "
-              "only latest.jeck and last_good.jeck kept; at about 0.5 GB/s that is %.3g s per write, %.2g s in all "
-              "(`run --no-checkpoints` writes none)\n",
+              "only latest.jeck and last_good.jeck kept (disk: 2 x the size); a write costs one copy of the state and "
+              "one file write (erosion_onset, 3.4 MB: 0.18 s per write, 0.6 %% of the run, on a loaded 2-core "
+              "machine); `run --no-checkpoints` writes none\n",
               units::format_bytes(bytes).c_str(), units::format_bytes(cells * (9 * real + 1)).c_str(),
-              units::format_bytes(grains * 2500).c_str(), writes, bytes / 5e8, writes * bytes / 5e8);
+              units::format_bytes(grains * 2500).c_str(), writes);
 }
 
 }  // namespace je::app::run_parts
