@@ -28,7 +28,8 @@ void append_file(const std::string& path, const std::string& text);
 
 class CsvTable {
  public:
-  CsvTable() = default;
+  // column names carry units, e.g. {"h_m", "u_m_m_per_s"}; comment lines start with '#'
+  CsvTable() = default;  // filled by a checkpoint read (restart)
   explicit CsvTable(std::vector<std::string> columns) : columns_(std::move(columns)) {}
 
   void comment(const std::string& c) { comments_.push_back(c); }
@@ -54,6 +55,10 @@ class CsvTable {
   // anyway). A missing file gives an empty table (no columns).
   static CsvTable read(const std::string& path);
   static CsvTable parse(const std::string& text);
+  template <class A>
+  void checkpoint(A& a) {  // restart (sim/io/checkpoint.hpp)
+    a(columns_, comments_, cells_);
+  }
 
  private:
   std::vector<std::string> columns_, comments_;
