@@ -224,13 +224,14 @@ int bench_main(const BenchOptions& o) {
         if (c.cells != fl.cells) continue;
         const double ms = stage(c, "lbm.stream_collide");
         const double per_cell = ms * 1e6 / double(c.cells), per_fluid = ms * 1e6 / double(c.fluid_cells);
-        std::printf("  bulk kernel %-5s vs fluid only: %.2f ns/cell (%.2fx), %.2f ns/fluid cell (%.2fx); "
-                    "fluid only %.2f ns/cell\n",
+        std::printf("  bulk kernel %-5s vs fluid only: %.2f ns/cell (%.2fx), %.2f ns/fluid cell (%.2fx, "
+                    "target <= 1.15); fluid only %.2f ns/cell\n",
                     key, per_cell, per_cell / ns_fluid, per_fluid, per_fluid / ns_fluid, ns_fluid);
         io::Json b = io::Json::object();
         b["ns_per_cell"] = per_cell;
         b["ns_per_fluid_cell"] = per_fluid;
         b["fluid_only_ns_per_cell"] = ns_fluid;
+        b["per_fluid_cell_over_fluid_only"] = per_fluid / ns_fluid;
         bk[key] = b;
       }
       j["bulk_kernel_per_cell"] = bk;
@@ -245,6 +246,16 @@ int bench_main(const BenchOptions& o) {
                   "%.2fx (target <= 2.0)\n",
                   c.ms_per_step, ref_ms, c.nx, c.ny, c.float_precision ? "float" : "double",
                   c.ms_per_step / ref_ms);
+      // The moving-grain stages against the bulk kernel of the same steps (issue targets).
+      const double bulk = stage(c, "lbm.stream_collide");
+      if (bulk > 0) {
+        const double links = stage(c, "coupling.grain_links") / bulk;
+        const double map = stage(c, "coupling.solid_map") / bulk;
+        std::printf("  paper-scale coupling.grain_links / lbm.stream_collide: %.2fx (target <= 0.35)\n", links);
+        std::printf("  paper-scale coupling.solid_map   / lbm.stream_collide: %.2fx (target <= 0.10)\n", map);
+        j["paper_grain_links_over_bulk"] = links;
+        j["paper_solid_map_over_bulk"] = map;
+      }
       j["paper_step_over_reference"] = c.ms_per_step / ref_ms;
       j["paper_reference_ms_per_step"] = ref_ms;
     }

@@ -175,7 +175,11 @@ bool MovingGrains<T>::cover_of(std::size_t b, const BodyMotion& m, const std::ui
   cov.clear();
   const double X = m.x[b], Y = m.y[b], r = m.r[b];
   bool clipped = false, sorted = true;
-  double margin = 1e300;  // lower bound of min |d - r|: |d^2 - r^2| / (d + r), d + r < 2 r + 3
+  // margin = min |d - r| = |d^2 - r^2| / (d + r) over the cells tested, exact (a sqrt) only for
+  // the cells whose cheap lower bound |d^2 - r^2| / (2 r + 3) (d + r < 2 r + 3) is below the
+  // current minimum, a few per grain. The exact distance lets a grain move ~(2 r + 3) / 2 r
+  // times further (1.3-1.6x at r_h = 2.5-5) before its cover must be recomputed.
+  double margin = 1e300;
   const double inv_sum = 1.0 / (2.0 * r + 3.0);
   const int x0 = int(std::floor(X - r - 0.5)), x1 = int(std::ceil(X + r - 0.5));
   const int y0 = int(std::floor(Y - r - 0.5)), y1 = int(std::ceil(Y + r - 0.5));
@@ -183,7 +187,8 @@ bool MovingGrains<T>::cover_of(std::size_t b, const BodyMotion& m, const std::ui
     for (int x = x0 - 1; x <= x1 + 1; ++x) {
       const double dx = x + 0.5 - X, dy = y + 0.5 - Y;
       const double d2 = dx * dx + dy * dy;
-      margin = std::min(margin, std::abs(d2 - r * r) * inv_sum);
+      const double gap = std::abs(d2 - r * r);
+      if (gap * inv_sum < margin) margin = std::min(margin, gap / (std::sqrt(d2) + r));
       if (d2 >= r * r) continue;
       int wx = x, wy = y;
       if (!g.wrap(wx, wy)) { clipped = true; continue; }
@@ -193,7 +198,7 @@ bool MovingGrains<T>::cover_of(std::size_t b, const BodyMotion& m, const std::ui
       cov.push_back(std::uint32_t(c));
     }
   if (!sorted) std::sort(cov.begin(), cov.end());
-  margin_[b] = margin;
+  margin_[b] = margin * (1.0 - 1e-12);  // the sqrt's rounding: stay a lower bound
   return clipped;
 }
 
@@ -259,7 +264,8 @@ void MovingGrains<T>::relink_of(std::size_t b, const BodyMotion& m) {
     const double bq = ex * px + ey * py;
     const double c = px * px + py * py - r * r;
     const double disc = bq * bq - a * c;
-    const double t0 = (-bq - std::sqrt(std::max(disc, 0.0))) / a;
+    // (...) / a with a = 1 (axes) or 2 (diagonals) as a product by 1 or 1/2: exact, same bits.
+    const double t0 = (-bq - std::sqrt(std::max(disc, 0.0))) * (q >= 5 ? 0.5 : 1.0);
     const bool crosses = c > 0 && disc >= 0 && t0 > 0 && t0 <= 1;
     const float df = float(crosses ? t0 : 1.0);
     const bool lo = double(df) < 0.5, k2 = lo && l.second_fluid;
