@@ -112,10 +112,12 @@ class MovingGrains {
   std::size_t bytes_allocated() const;
 
  private:
-  void rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool first);
+  static constexpr std::uint32_t kNone = 0xffffffffu;  // owner_: no grain
+  // Per-grain passes (grain_geometry.cpp).
   bool cover_of(std::size_t b, const BodyMotion& m, const std::uint8_t* flags);
   void links_of(std::size_t b, const BodyMotion& m, const std::uint8_t* flags);
   void relink_of(std::size_t b, const BodyMotion& m);
+  void rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool first);
   void mark_neighbours_dirty(std::uint32_t cell, bool released, const BodyMotion& m);
   void guard(const BodyMotion& m) const;
   void report_edges(const BodyMotion& m);
