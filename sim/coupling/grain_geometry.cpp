@@ -97,53 +97,32 @@ void MovingGrains<T>::links_of(std::size_t b, const BodyMotion& m, const std::ui
 // Grain b moved beyond the relink tolerance but not enough to change its cover (nor did any
 // cell near it change): the same links (x_f, q), new wall fractions and Bouzidi branches at the
 // new position. Writes only grain b's links.
-// This file is compiled with -fno-math-errno (CMakeLists.txt): the errno branch of std::sqrt (a
-// negative argument, excluded here by max(disc, 0)) stopped the vectoriser ("control flow in
-// loop"); without errno the sqrt is the vector instruction, correctly rounded, same values.
 template <class T>
 void MovingGrains<T>::relink_of(std::size_t b, const BodyMotion& m) {
   const Grid& g = grid_;
-  const double X = m.x[b], Y = m.y[b], r2 = m.r[b] * m.r[b];
+  const double X = m.x[b], Y = m.y[b], r = m.r[b];
   const long stride = g.stride();
-  // circle_link_fraction (geometry.hpp) and the grazing fallback to 1 in three passes over
-  // batches of links: gather the link geometry (scalar), the fraction (one SIMD loop: the sqrt
-  // and the tests of 8 links per zmm vector, no branch; the Bouzidi branch of neighbouring
-  // links is random, a mispredicted branch per link cost more than the arithmetic), write back.
-  constexpr int kBatch = 64;
-  alignas(64) double px[kBatch], py[kBatch], ex[kBatch], ey[kBatch], t[kBatch];
-  GrainLink* L = grain_links_[b].data();
-  const int n_all = int(grain_links_[b].size());
-  for (int k0 = 0; k0 < n_all; k0 += kBatch) {
-    const int n = std::min(kBatch, n_all - k0);
-    for (int i = 0; i < n; ++i) {
-      const GrainLink& l = L[k0 + i];
-      ex[i] = lbm::kCx[l.q];
-      ey[i] = lbm::kCy[l.q];
-      px[i] = g.image_dx(l.x + 0.5 - X);
-      py[i] = g.image_dy(l.y + 0.5 - Y);
-    }
-#pragma omp simd
-    for (int i = 0; i < n; ++i) {
-      const double a = ex[i] * ex[i] + ey[i] * ey[i];
-      const double bq = ex[i] * px[i] + ey[i] * py[i];
-      const double c = px[i] * px[i] + py[i] * py[i] - r2;
-      const double disc = bq * bq - a * c;
-      // (...) / a with a = 1 (axes) or 2 (diagonals) as a product by 1 or 1/2 (exact).
-      const double t0 = (-bq - std::sqrt(std::max(disc, 0.0))) * (a > 1.5 ? 0.5 : 1.0);
-      const bool crosses = (c > 0) & (disc >= 0) & (t0 > 0) & (t0 <= 1);  // & : no branch
-      t[i] = crosses ? t0 : 1.0;
-    }
-    for (int i = 0; i < n; ++i) {
-      GrainLink& l = L[k0 + i];
-      const int q = l.q;
-      const float df = float(t[i]);
-      const bool lo = double(df) < 0.5, k2 = lo && l.second_fluid;
-      l.delta = df;
-      l.kind = std::uint8_t(k2 ? 2 : (lo ? 0 : 1));
-      const long o = (long(lbm::kCx[q]) + long(lbm::kCy[q]) * stride) * long(k2);
-      l.cell2 = std::uint32_t(long(l.cell) - o);
-      l.q2 = std::uint8_t(lo ? q : lbm::kOpp[q]);
-    }
+  for (GrainLink& l : grain_links_[b]) {
+    // circle_link_fraction (geometry.hpp) and the grazing fallback to 1 written without
+    // branches (the Bouzidi branch of neighbouring links is random: a mispredicted branch per
+    // link cost more than the arithmetic). Same values.
+    const int q = l.q;
+    const double ex = lbm::kCx[q], ey = lbm::kCy[q];
+    const double px = g.image_dx(l.x + 0.5 - X), py = g.image_dy(l.y + 0.5 - Y);
+    const double a = ex * ex + ey * ey;
+    const double bq = ex * px + ey * py;
+    const double c = px * px + py * py - r * r;
+    const double disc = bq * bq - a * c;
+    // (...) / a with a = 1 (axes) or 2 (diagonals) as a product by 1 or 1/2: exact, same bits.
+    const double t0 = (-bq - std::sqrt(std::max(disc, 0.0))) * (q >= 5 ? 0.5 : 1.0);
+    const bool crosses = c > 0 && disc >= 0 && t0 > 0 && t0 <= 1;
+    const float df = float(crosses ? t0 : 1.0);
+    const bool lo = double(df) < 0.5, k2 = lo && l.second_fluid;
+    l.delta = df;
+    l.kind = std::uint8_t(k2 ? 2 : (lo ? 0 : 1));
+    const long o = (long(lbm::kCx[q]) + long(lbm::kCy[q]) * stride) * long(k2);
+    l.cell2 = std::uint32_t(long(l.cell) - o);
+    l.q2 = std::uint8_t(lo ? q : lbm::kOpp[q]);
   }
   link_x_[b] = X;
   link_y_[b] = Y;

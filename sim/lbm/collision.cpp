@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstddef>
-#include <cstring>
 #include <string>
 
 #include "sim/core/core.hpp"
@@ -263,52 +262,6 @@ inline void fix_solids(const T* const* sp, T* const* out, const std::uint8_t* __
   }
 }
 
-// Solid runs at least this long are skipped by the product kernel (dst left as it was: ghost
-// storage, read by nobody; every slot a fluid cell pulls from a solid cell is a link's ghost
-// slot, written before the kernel). Shorter runs are computed as fluid and fixed up: a run
-// shorter than one vector would save no memory line and cost a loop entry and exit.
-constexpr int kSkipRun = 16;
-
-// First index in [x, n) whose flag is non-zero (solid), or n; 8 flags per 64-bit test.
-inline int next_solid(const std::uint8_t* fl, int x, int n) {
-  for (; x + 8 <= n; x += 8) {
-    std::uint64_t w;
-    std::memcpy(&w, fl + x, 8);
-    if (w) return x + __builtin_ctzll(w) / 8;  // little endian: lowest byte first
-  }
-  while (x < n && fl[x] == 0) ++x;
-  return x;
-}
-
-// First index in [x, n) whose flag is zero (fluid), or n; the lowest zero byte of w is exact
-// in (w - 0x01..) & ~w & 0x80.. (only the bytes above it can be false positives).
-inline int next_fluid(const std::uint8_t* fl, int x, int n) {
-  constexpr std::uint64_t k01 = 0x0101010101010101ull, k80 = 0x8080808080808080ull;
-  for (; x + 8 <= n; x += 8) {
-    std::uint64_t w;
-    std::memcpy(&w, fl + x, 8);
-    const std::uint64_t z = (w - k01) & ~w & k80;
-    if (z) return x + __builtin_ctzll(z) / 8;
-  }
-  while (x < n && fl[x] != 0) ++x;
-  return x;
-}
-
-// Cells [a, b) of a row: bulk loop, then the fix-up of the solid cells among them.
-template <class T, Collision M, bool kForce>
-inline void collide_fixed(const T* const* sr, T* const* dr, const std::uint8_t* fl, int a, int b,
-                          const Consts<T>& k) {
-  if (b <= a) return;
-  const T* sa[kQ];
-  T* da[kQ];
-  for (int q = 0; q < kQ; ++q) {
-    sa[q] = sr[q] + a;
-    da[q] = dr[q] + a;
-  }
-  collide_span<T, M, kForce>(sa, da, b - a, k);
-  if (next_solid(fl, a, b) < b) fix_solids(sa, da, fl + a, b - a);
-}
-
 #if defined(__AVX512F__) || defined(__AVX__) || defined(__SSE2__)
 constexpr bool kHaveStreamingStores = true;
 #else
@@ -394,23 +347,8 @@ void stream_collide(Lattice<T>& lat, const CollisionParams& p) {
       }
       const std::uint8_t* fl = flags + row;
       if constexpr (!kStream) {
-        if (!row_has_solid(fl, nx)) {
-          collide_span<T, M, kForce>(sr, dr, nx, k);
-          continue;
-        }
-        // Solid runs of at least kSkipRun cells are skipped (nothing loaded or stored there);
-        // the fluid spans between them, shorter solid runs included, go through the bulk loop
-        // and the fix-up pass.
-        int a = 0, x = next_solid(fl, 0, nx);
-        while (x < nx) {
-          const int e = next_fluid(fl, x, nx);  // solid run [x, e)
-          if (e - x >= kSkipRun) {
-            collide_fixed<T, M, kForce>(sr, dr, fl, a, x, k);
-            a = e;
-          }
-          x = next_solid(fl, e, nx);
-        }
-        collide_fixed<T, M, kForce>(sr, dr, fl, a, nx, k);
+        collide_span<T, M, kForce>(sr, dr, nx, k);
+        if (row_has_solid(fl, nx)) fix_solids(sr, dr, fl, nx);
       } else {
         // All 9 dst arrays share one alignment at a given x (their starts differ by multiples of
         // 64 B, lattice.cpp), so one set of chunk boundaries serves them all.

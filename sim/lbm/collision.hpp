@@ -20,12 +20,10 @@
 // Kernel contract (sim/lbm/lattice.hpp): reads src_i(x - c_i) for all x in [0,nx)x[0,ny)
 // (halo and ghost slots must be filled beforehand: wrap_periodic / DomainBoundary::apply /
 // SolidLinks::apply), writes dst_i(x) for those cells only, and does NOT swap; the caller calls
-// Lattice::swap() (or use step()). Cells flagged kSolid are not collided: runs of >= 16 solid
-// cells in a row are skipped (dst left as it was: nothing loaded or stored there; no fluid cell
-// reads those slots except the link ghost slots, which the wall fills write before the kernel),
-// shorter runs are streamed only (dst = pulled values), so their content stays finite. The SIMD
-// loop computes the remaining cells as fluid; a fix-up pass stores the pulled values into the
-// solid cells among them (the flag byte is read once per cell, outside the SIMD loop).
+// Lattice::swap() (or use step()). Cells flagged kSolid are streamed but not collided
+// (dst = pulled values), so their ghost content stays finite whatever it is. The SIMD loop
+// computes every cell as fluid; a fix-up pass stores the pulled values into the solid cells of
+// the rows that have any (the flag byte is read once per cell, outside the SIMD loop).
 // Cost: memory bound, 144 B/node (double) or 72 B/node (float) plus 72/36 B of write-allocate
 // with regular stores, plus 1 flag byte; OpenMP static schedule over rows in round-robin chunks
 // of 4 rows (a bed band is split between the threads), each thread writes only its own rows ->

@@ -313,53 +313,44 @@ void check_solid_fixup(Collision m, bool forced) {
   Lattice<T> streamed(nx, ny);  // the streaming-store variant, same flags
   fill_perturbed(streamed);
   for (std::size_t c = 0; c < with.cells_with_halo(); ++c) streamed.flags()[c] = with.flags()[c];
-  const T untouched = T(-1);  // dst before the call: a skipped solid cell keeps it
-  for (int q = 0; q < kQ; ++q)
-    for (std::size_t c = 0; c < with.cells_with_halo(); ++c) with.dst(q)[c] = untouched;
   fn(with, p);
   fn(without, p);
-  auto nt = pick_stream_collide_streaming<T>(p);
-  if (nt) nt(streamed, p);
-  long bad_fluid = 0, bad_solid = 0, bad_nt = 0, skipped = 0, skipped_short = 0;
+  long bad_nt = 0;
+  if (auto nt = pick_stream_collide_streaming<T>(p)) {
+    nt(streamed, p);
+    for (int q = 0; q < kQ; ++q)
+      bad_nt += std::memcmp(streamed.dst(q), with.dst(q), with.cells_with_halo() * sizeof(T)) != 0;
+  }
+  CHECK(bad_nt == 0);
+  long bad_fluid = 0, bad_solid = 0;
   for (int y = 0; y < ny; ++y)
     for (int x = 0; x < nx; ++x) {
       const std::size_t c = with.idx(x, y);
       for (int q = 0; q < kQ; ++q) {
         const T got = with.dst(q)[c];
         if (solid(x, y)) {
-          // Stream only: the pulled value src_q(x - c_q), bit for bit, or (a long solid run,
-          // skipped) not written at all.
+          // Stream only: the pulled value src_q(x - c_q), bit for bit.
           const T pulled = with.src(q)[with.idx(x - kCx[q], y - kCy[q])];
-          const bool kept = std::memcmp(&got, &untouched, sizeof(T)) == 0;
-          bad_solid += std::memcmp(&got, &pulled, sizeof(T)) != 0 && !kept;
-          skipped += kept && y == 150;
-          skipped_short += kept && y != 150 && y >= 100;  // runs of <= 7 cells: never skipped
-          if (nt) bad_nt += std::memcmp(&streamed.dst(q)[c], &pulled, sizeof(T)) != 0;
+          bad_solid += std::memcmp(&got, &pulled, sizeof(T)) != 0;
         } else {
           const T ref = without.dst(q)[c];
           bad_fluid += std::memcmp(&got, &ref, sizeof(T)) != 0;
-          if (nt) bad_nt += std::memcmp(&streamed.dst(q)[c], &ref, sizeof(T)) != 0;
         }
       }
     }
   INFO("model " << int(m) << " forced " << forced << " sizeof(T) " << sizeof(T));
   CHECK(bad_solid == 0);
   CHECK(bad_fluid == 0);
-  CHECK(bad_nt == 0);
-  CHECK(skipped == long(kQ) * nx);  // the fully solid row is skipped
-  CHECK(skipped_short == 0);
 }
 
 }  // namespace
 
 TEST_CASE("Solid cells are streamed only; fluid cells get the same bits as without solids",
           "[unit]") {
-  // The bulk loop computes every cell as fluid, skipping solid runs of 16 cells or more, and a
-  // fix-up pass stores the pulled values into the other solid cells (rows with solids only).
-  // Pass: every solid slot equals its pulled source value or (fully solid row) is left
-  // unwritten, short solid runs are never skipped, and every fluid slot equals the all-fluid
-  // run's value, bit for bit, for all 12 variants; the streaming-store variant (no skipping)
-  // writes the same fluid bits and the pulled values into every solid cell.
+  // The bulk loop computes every cell as fluid and a fix-up pass stores the pulled values into
+  // solid cells (rows with solids only). Pass: every solid slot equals its pulled source value
+  // and every fluid slot equals the all-fluid run's value, bit for bit, for all 12 variants; the
+  // streaming-store variant writes the same bits everywhere.
   for (Collision m : {Collision::Bgk, Collision::Trt, Collision::Mrt})
     for (bool forced : {false, true}) {
       check_solid_fixup<double>(m, forced);
