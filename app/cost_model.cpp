@@ -130,7 +130,8 @@ CostPrediction predict(const CostInputs& in, const CostCoefficients& c) {
     p.stage_s["dem"] = in.steps * in.grains * c.c_grain_dry;
   }
   for (auto& [k, v] : p.stage_s) p.wall_s += v;
-  p.memory_bytes = predict_memory_bytes(in);
+  p.data_memory_bytes = predict_memory_bytes(in);
+  p.memory_bytes = p.data_memory_bytes + kProcessBytes;
   p.upper_bound = in.full_duration_bound;
   return p;
 }
@@ -277,8 +278,9 @@ std::string format_prediction(const CostPrediction& p) {
       std::snprintf(e, sizeof e, "%s%s %.3g s", stages.empty() ? "" : ", ", k.c_str(), v);
       stages += e;
     }
-  std::snprintf(b, sizeof b, "predicted cost: %s%.3g s wall (%s), memory %.3g MB; cost model: %s%s\n",
-                p.upper_bound ? "up to " : "", p.wall_s, stages.c_str(), p.memory_bytes * 1e-6, p.source.c_str(),
+  std::snprintf(b, sizeof b, "predicted cost: %s%.3g s wall (%s), memory %.3g MB (data %.3g MB); cost model: %s%s\n",
+                p.upper_bound ? "up to " : "", p.wall_s, stages.c_str(), p.memory_bytes * 1e-6,
+                p.data_memory_bytes * 1e-6, p.source.c_str(),
                 p.upper_bound ? "; the run may stop earlier (at onset or when steady)" : "");
   return b;
 }

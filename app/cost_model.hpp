@@ -20,8 +20,11 @@
 // cost per grain at Table-1 stiffness); t_settle: settle steps * grains * c_grain_dry.
 // Steps are those of the full duration: a run that stops at onset or when steady is shorter,
 // the prediction is then an upper bound (printed "up to").
-// Memory: cells * (2 * 9 * sizeof(real) + 2 B) + cells * 24 B (derived fields, float) +
-// link cells * 4 directions * 48 B + grains * 400 B (state, neighbour list, contacts).
+// Memory: the process itself, kProcessBytes (the executable, its libraries, OSMesa's software
+// renderer and the end-of-run plots), plus the scene's data: cells * (2 * 9 * sizeof(real) + 2 B)
+// + cells * 24 B (derived fields, float) + link cells * 4 directions * 48 B + grains * 400 B
+// (state, neighbour list, contacts). The prediction is a peak resident size, what
+// scripts/cost_model_check.sh compares with the run's peak RSS.
 //
 // The coefficients are per thread count: built-in defaults measured on the 2-core development
 // machine (AMD EPYC VM, g++ 12.2 -O3 -march=native, 2026-12-16), replaced by a calibration that
@@ -67,7 +70,8 @@ struct CostCoefficients {  // seconds per unit
 };
 
 struct CostPrediction {
-  double wall_s = 0, memory_bytes = 0;
+  double wall_s = 0, memory_bytes = 0;    // memory: peak resident, process + data
+  double data_memory_bytes = 0;           // the scene's data alone (predict_memory_bytes)
   std::map<std::string, double> stage_s;  // lbm, fixed_links, moving_links, dem, frames, bed, settle, setup
   std::string source;                     // "built-in defaults (2 threads)" or the calibration file
   bool upper_bound = false;
@@ -75,7 +79,13 @@ struct CostPrediction {
 CostPrediction predict(const CostInputs& in, const CostCoefficients& c);
 inline constexpr double kLinkCacheBytes = 50e6;  // m = 1 + lattice bytes / kLinkCacheBytes
 inline double link_memory_factor(double lattice_bytes) { return 1 + lattice_bytes / kLinkCacheBytes; }
-double predict_memory_bytes(const CostInputs& in);
+double predict_memory_bytes(const CostInputs& in);  // the scene's data, without kProcessBytes
+// Peak resident size of a run whose data is negligible, measured with GNU time on the
+// development machine (Debian 12, Mesa 22 llvmpipe, 2026-12-16): grain_pile.toml and bed_small.toml
+// 93-98 MB, free_jet_ci.toml at 0.05 s 100-102 MB (`jeterosion check` alone: 57 MB, the renderer
+// and plots not loaded). Single runs with frames have reached up to +65 MB more (the software
+// renderer's threads and buffers; not reproducible run to run): the spread of this term.
+inline constexpr double kProcessBytes = 100e6;
 
 // Built-in coefficients for a thread count (measured on the development machine).
 CostCoefficients default_coefficients(int threads);

@@ -237,6 +237,7 @@ int tradeoff_main(const TradeoffOptions& opt) {
         auto& x = v[running[k].variant];
         x.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
         x.peak_rss_bytes = double(ru.ru_maxrss) * 1024.0;
+        x.cpu_s = double(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) + 1e-6 * double(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
         const std::string dir = (fs::path(out) / "cases" / x.id).string();
         auto res = read_results_tsv(dir + "/results.tsv");
         x.status = res.count("status") ? res["status"] : "failed";
@@ -250,7 +251,8 @@ int tradeoff_main(const TradeoffOptions& opt) {
         x.wall_s = x.metric("wall_time_s");
         x.steps = x.metric("steps");
         x.memory_bytes = summary_memory_total(dir + "/summary.json");
-        std::printf("  done  %-34s exit %d, %.3g s wall, %.0f steps\n", x.id.c_str(), x.exit_code, x.wall_s, x.steps);
+        std::printf("  done  %-34s exit %d, %.3g s wall, %.3g s CPU, %.0f steps\n", x.id.c_str(), x.exit_code, x.wall_s,
+                    x.cpu_s, x.steps);
         std::fflush(stdout);
         running.erase(running.begin() + long(k));
         ++done;
@@ -314,7 +316,8 @@ int tradeoff_main(const TradeoffOptions& opt) {
 
   // ---- tradeoff.csv ----
   std::vector<std::string> head = {"variant", "knob", "value", "cells_per_reference_length", "dx_m", "exit_code",
-                                   "wall_time_s", "predicted_wall_time_s", "steps", "memory_bytes", "peak_rss_bytes"};
+                                   "wall_time_s", "predicted_wall_time_s", "cpu_time_s", "steps", "memory_bytes",
+                                   "peak_rss_bytes"};
   for (auto& m : metrics) {
     head.push_back(m.column);
     if (m.kind == ErrorKind::Categorical) head.push_back(m.column + "_agrees_with_finest");
@@ -331,7 +334,7 @@ int tradeoff_main(const TradeoffOptions& opt) {
     auto& x = v[i];
     std::vector<std::string> row = {x.id,          x.knob,         x.value,          num(x.cells_per_length),
                                     num(x.dx),     std::to_string(x.exit_code), num(x.wall_s),
-                                    num(x.predicted_wall_s), num(x.steps), num(x.memory_bytes), num(x.peak_rss_bytes)};
+                                    num(x.predicted_wall_s), num(x.cpu_s), num(x.steps), num(x.memory_bytes), num(x.peak_rss_bytes)};
     for (auto& m : metrics) {
       row.push_back(num(x.metric(m.key)));
       if (m.kind == ErrorKind::Categorical) {
@@ -375,6 +378,7 @@ int tradeoff_main(const TradeoffOptions& opt) {
     e["status"] = x.status;
     e["wall_time_s"] = x.wall_s;
     e["predicted_wall_time_s"] = x.predicted_wall_s;
+    e["cpu_time_s"] = x.cpu_s;
     e["steps"] = x.steps;
     e["memory_bytes"] = x.memory_bytes;
     e["peak_rss_bytes"] = x.peak_rss_bytes;

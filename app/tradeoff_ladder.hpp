@@ -92,6 +92,7 @@ struct Variant {
   int exit_code = -1;
   std::string status = "not run";
   double wall_s = kNaN, steps = kNaN, memory_bytes = kNaN, peak_rss_bytes = kNaN, predicted_wall_s = kNaN;
+  double cpu_s = kNaN;  // the child's user + system CPU time (whole process, rusage): load-independent up to caches
   std::map<std::string, double> values;  // metric key -> value (NaN: absent)
   double metric(const std::string& key) const {
     auto it = values.find(key);

@@ -88,6 +88,22 @@ inline Preflight preflight(const scene::SceneSpec& s) { return preflight(s, grai
 
 std::string format_table(const Preflight& p);
 
+// Errors measured by the accuracy ladders (`jeterosion tradeoff`, docs/tradeoff.md) at one
+// resolution, in cells per mean grain diameter, each against the ladder's finest level (%): the
+// onset time and the critical inlet velocity of the reduced onset scenes (moving grains), and the
+// largest of the fixed bed's peak wall shear, pressure peak and load on its most loaded grains.
+// NaN: not measured at that level. The rows, their ladders and date are in preflight.cpp.
+struct MeasuredResolutionError {
+  double cells_per_mean_diameter;
+  double onset_time_pct, critical_velocity_pct, fixed_bed_pct;
+};
+const std::vector<MeasuredResolutionError>& measured_resolution_errors();
+// The sentence a resolution warning or note quotes: the errors of the nearest measured level at
+// or below `cells_per_mean_diameter` (the error there bounds the error here where the ladder
+// converges), or, below the coarsest level, that level's errors as a lower bound. moving_grains:
+// quote the onset figures (a coupled bed), otherwise the fixed bed's.
+std::string measured_error_text(double cells_per_mean_diameter, bool moving_grains);
+
 // Refuses (InputError, key domain.dx) a run whose estimated memory exceeds `available_bytes`,
 // naming both and the cell size that would fit. available_bytes <= 0: unknown, nothing checked.
 void check_memory(const scene::SceneSpec& s, const Preflight& p, double available_bytes);

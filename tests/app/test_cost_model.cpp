@@ -55,6 +55,11 @@ TEST_CASE("Cost model: each stage is linear in its counts", "[cost]") {
   CHECK(predict_memory_bytes(m) / 1e6 == Approx(2 * 9 * 8 + 2 + 24));
   m.precision = 1;
   CHECK(predict_memory_bytes(m) / 1e6 == Approx(2 * 9 * 4 + 2 + 24));
+  // the prediction is a peak resident size: the process itself on top of the data
+  auto pm = predict(m, c);
+  CHECK(pm.data_memory_bytes == Approx(predict_memory_bytes(m)));
+  CHECK(pm.memory_bytes == Approx(predict_memory_bytes(m) + kProcessBytes));
+  CHECK(predict(CostInputs{}, c).memory_bytes == Approx(kProcessBytes));
 }
 
 TEST_CASE("Cost model: counts of shipped scenes", "[cost]") {

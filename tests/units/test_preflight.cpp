@@ -1,6 +1,9 @@
 // Preflight: the units table for the paper's Table 1 and the refusals with their fixes.
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <vector>
 
 #include "sim/scene/parse.hpp"
 #include "sim/lbm/guard.hpp"
@@ -118,17 +121,22 @@ TEST_CASE("an inlet of 2.9999999 cells is 3 cells; a refused one never quotes th
   }
 }
 
-TEST_CASE("coarse grains are a warning with what is known of the error, not a refusal (issue 11 item 7)", "[unit]") {
-  // the paper's own resolution for 1 mm grains: dx = 0.23 mm, 2.78 cells per hydraulic diameter
+TEST_CASE("coarse grains are a warning quoting the error measured there, not a refusal (issue 11 item 7)", "[unit]") {
+  // the paper's own resolution for 1 mm grains: dx = 0.23 mm, 2.78 cells per hydraulic diameter,
+  // 4.35 cells per mean diameter: just above the onset ladder's coarsest level (4.19 cells)
   auto s = scene::load_scene(scene_path("erosion_onset.toml"),
                              {"grains.mean_diameter=1e-3", "domain.dx=2.3e-4", "grains.polydispersity=1.5"});
   units::Preflight p;
   REQUIRE_NOTHROW(p = units::preflight(s));
   CHECK(p.cells_per_hydraulic_diameter == Approx(2.78).epsilon(0.01));
+  const std::string quoted = units::measured_error_text(1e-3 / 2.3e-4, true);
+  CHECK(quoted.find("no error has been measured") == std::string::npos);
+  CHECK(quoted.find("onset time") != std::string::npos);
+  CHECK(quoted.find("at 4.19 cells (against 17.4)") != std::string::npos);
   bool warned = false;
   for (auto& w : p.warnings)
     if (w.find("2.78 cells across the smallest hydraulic diameter") != std::string::npos &&
-        w.find("+0.31 %") != std::string::npos && w.find("No error has been measured") != std::string::npos)
+        w.find(quoted) != std::string::npos)
       warned = true;
   CHECK(warned);
   // meaningless: a grain that can fall between lattice nodes (below the cell diagonal) is refused
@@ -242,6 +250,38 @@ TEST_CASE("a sub-cycle cap the scene sets is a note; the default cap reached is 
   auto q = units::preflight(s);
   CHECK(has(q.warnings, "sub-cycles capped at 2"));
   CHECK(!has(q.notes, "sub-cycles capped"));
+}
+
+TEST_CASE("the quoted error is the ladder's at the nearest measured level at or below the resolution", "[unit]") {
+  const auto& rows = units::measured_resolution_errors();
+  // every level has at least one measured error
+  for (auto& r : rows)
+    CHECK((std::isfinite(r.onset_time_pct) || std::isfinite(r.critical_velocity_pct) ||
+           std::isfinite(r.fixed_bed_pct)));
+  std::vector<units::MeasuredResolutionError> onset;
+  for (auto& r : rows)
+    if (std::isfinite(r.onset_time_pct)) onset.push_back(r);
+  REQUIRE(onset.size() >= 2);
+  auto quote = [](const units::MeasuredResolutionError& r, const char* more) {
+    char b[96];
+    std::snprintf(b, sizeof b, "onset time %.2g %%%s at %.3g cells (", r.onset_time_pct, more,
+                  r.cells_per_mean_diameter);
+    return std::string(b);
+  };
+  // exactly at a level, and between two levels: the coarser level's figure
+  CHECK(units::measured_error_text(onset[0].cells_per_mean_diameter, true).find(quote(onset[0], "")) !=
+        std::string::npos);
+  const double between = 0.5 * (onset[0].cells_per_mean_diameter + onset[1].cells_per_mean_diameter);
+  CHECK(units::measured_error_text(between, true).find(quote(onset[0], "")) != std::string::npos);
+  CHECK(units::measured_error_text(onset[1].cells_per_mean_diameter, true).find(quote(onset[1], "")) !=
+        std::string::npos);
+  // below the coarsest level: that level's figure as a lower bound
+  CHECK(units::measured_error_text(0.8 * onset[0].cells_per_mean_diameter, true).find(quote(onset[0], " or more")) !=
+        std::string::npos);
+  // a fixed bed (no moving grains) quotes the fixed-bed figures only
+  const std::string f = units::measured_error_text(between, false);
+  CHECK(f.find("fixed bed") != std::string::npos);
+  CHECK(f.find("onset time") == std::string::npos);
 }
 
 TEST_CASE("grains at 4 to 10 cells per hydraulic diameter are a note, below 4 a warning", "[unit]") {
