@@ -227,13 +227,18 @@ void DemSolver::contacts_impl(double dt) {
           c.inv_i_j = 0;
           double* wxi = wall_xi_.data() + i * n_walls_;
           std::size_t wk = 0;  // wall index: planes, then segments
+          // clang 14 does not capture into this OpenMP region (inside a generic lambda) what only
+          // the lambda below names ("reference to local variable declared in enclosing function"):
+          // name it here
+          const ContactParams& wall_params = wp;
+          const double step = dt;
           auto add = [&](double nx, double ny, double delta) {
             c.nx = nx;
             c.ny = ny;
             c.delta = delta;
             c.r_i = r[i] - 0.5 * delta;
             if constexpr (WallLaw::kHasHistory) c.xi = wxi[wk];
-            const PairForce f = WallLaw::evaluate(wp, c, dt);
+            const PairForce f = WallLaw::evaluate(wall_params, c, step);
             if constexpr (WallLaw::kHasHistory) wxi[wk] = f.xi;
             fx += f.fx;
             fy += f.fy;
