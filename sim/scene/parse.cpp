@@ -258,6 +258,10 @@ void apply_override(toml::table& root, Ctx& ctx, const std::string& ov) {
   const bool array_section = parts[0] == "inlet" || parts[0] == "obstacle" || parts[0] == "grain";
   if (array_section) {
     auto* arr = sec ? sec->as_array() : nullptr;
+    if (arr)  // the file's entries may be anything (inlet = [1]): refused as the file check would
+      for (auto& e : *arr)
+        if (!e.is_table())
+          throw InputError(ctx.where(&e), parts[0], "'" + parts[0] + "' entries must be tables [[" + parts[0] + "]]");
     if (!arr || arr->empty())
       throw InputError("--set " + ov, path, "the scene has no [[" + parts[0] + "]] entry to override");
     if (parts.size() == 3) {

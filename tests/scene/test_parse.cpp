@@ -240,3 +240,16 @@ TEST_CASE("a key's line is kept for checks made after parsing (preflight)", "[un
   CHECK(e.where == "s.toml:8");
   CHECK(std::string(e.what()) == "refine");
 }
+
+TEST_CASE("--set on an array section whose file entries are not tables is refused (fuzz regression)", "[unit]") {
+  // tests/fuzz/corpus/scene/regression_set_on_non_table_inlet.toml: apply_override bound a
+  // reference to the null table of `inlet = [1]` (UBSan: reference binding to null pointer).
+  std::string t = std::string("inlet = [1]\n") + kBase;
+  t.erase(t.find("[[inlet]]"));
+  auto e = fail_with(t, {"inlet.velocity=1"});
+  CHECK(e.key == "inlet");
+  CHECK(e.where == "s.toml:1");
+  CHECK(std::string(e.what()).find("entries must be tables [[inlet]]") != std::string::npos);
+  e = fail_with(t, {"inlet.0.velocity=1"});
+  CHECK(e.where == "s.toml:1");
+}
