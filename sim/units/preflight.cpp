@@ -330,16 +330,19 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
     p.dem_stability_dt = 2 / omega0 * (std::sqrt(1 + zeta * zeta) - zeta);  // damped oscillator, explicit
     double dt_target = p.dem_contact_time / s.grains.dt_safety;
     if (fluid && s.has(Effect::Coupling)) {
-      p.subcycles = int(std::floor(p.scale.dt / dt_target)) + 1;
+      // the count in double first: grains.kn has no upper bound, so it can exceed any int (and a
+      // double-to-int conversion out of range is undefined behaviour); capped, it is refused below
+      const double wanted = std::floor(p.scale.dt / dt_target) + 1;
+      p.subcycles = wanted < double(std::numeric_limits<int>::max()) ? int(wanted) : std::numeric_limits<int>::max();
       if (p.subcycles > s.coupling.max_subcycles) {
         double dt_capped = p.scale.dt / s.coupling.max_subcycles;
         if (dt_capped > 0.5 * p.dem_stability_dt)
           throw InputError(f, "coupling.max_subcycles",
-                           "the DEM needs " + std::to_string(p.subcycles) + " sub-cycles per LBM step (contact time " +
+                           "the DEM needs " + fmt(wanted, 10) + " sub-cycles per LBM step (contact time " +
                                fmt(p.dem_contact_time, 3) + " s) but coupling.max_subcycles = " +
                                std::to_string(s.coupling.max_subcycles) + " gives a DEM step " + fmt(dt_capped, 3) +
                                " s above half the stability limit " + fmt(p.dem_stability_dt, 3) +
-                               " s: raise coupling.max_subcycles to " + std::to_string(p.subcycles) +
+                               " s: raise coupling.max_subcycles to " + fmt(wanted, 10) +
                                " or raise fluid.lattice_speed");
         // a cap the scene sets itself (the paper's 2) is a deliberate choice: a note; the default
         // cap reached silently is a warning

@@ -254,3 +254,16 @@ TEST_CASE("grains at 4 to 10 cells per hydraulic diameter are a note, below 4 a 
   CHECK(noted);
   for (auto& w : p.warnings) CHECK(w.find("cells across the smallest hydraulic diameter") == std::string::npos);
 }
+
+TEST_CASE("a sub-cycle count beyond any int is refused, not converted (fuzz regression)", "[unit]") {
+  // tests/fuzz/corpus/scene/regression_subcycles_overflow.toml: grains.kn = 1e300 asked for
+  // 4.8e148 sub-cycles, converted to int (UBSan: outside the range of representable values).
+  auto s = scene::load_scene(scene_path("erosion_onset_paper.toml"), {"grains.kn=1e300"});
+  try {
+    units::preflight(s);
+    FAIL("expected refusal");
+  } catch (const InputError& e) {
+    CHECK(e.key == "coupling.max_subcycles");
+    CHECK(std::string(e.what()).find("e+1") != std::string::npos);  // the count itself, in double
+  }
+}
