@@ -59,6 +59,12 @@ struct Ctx {
   }
 };
 
+// A TOML number (is_number()) as double. toml++'s value<double>() is empty for an integer beyond
+// 2^53 (not exact in double), so an integer is converted here, to the nearest double.
+double number_of(const toml::node& n) {
+  return n.is_integer() ? double(n.as_integer()->get()) : n.as_floating_point()->get();
+}
+
 // One TOML table with its dotted path; typed getters that report file:line and key.
 class Section {
  public:
@@ -100,7 +106,7 @@ class Section {
     }
     if (!n->is_number())
       c_.fail(n, key(k), "'" + key(k) + "' must be a number (" + std::string(unit) + "), got " + type_name(*n));
-    double v = n->value<double>().value();
+    double v = number_of(*n);
     if (!std::isfinite(v)) c_.fail(n, key(k), "'" + key(k) + "' must be finite");
     if (v < lo || v > hi || (lo_open && v == lo)) {
       std::ostringstream os;
@@ -173,7 +179,7 @@ class Section {
     if (!a) c_.fail(n, key(k), "'" + key(k) + "' must be a list of numbers");
     for (auto& e : *a) {
       if (!e.is_number()) c_.fail(&e, key(k), "'" + key(k) + "' entries must be numbers");
-      const double v = e.value<double>().value();
+      const double v = number_of(e);
       if (!std::isfinite(v)) c_.fail(&e, key(k), "'" + key(k) + "' entries must be finite numbers (got nan or inf)");
       out.push_back(v);
     }
@@ -188,7 +194,7 @@ class Section {
     auto* a = n->as_array();
     if (!a || a->size() != 2 || !(*a)[0].is_number() || !(*a)[1].is_number())
       c_.fail(n, key(k), "'" + key(k) + "' must be a pair of numbers [x, y] (" + std::string(unit) + ")");
-    const Vec2 v{(*a)[0].value<double>().value(), (*a)[1].value<double>().value()};
+    const Vec2 v{number_of((*a)[0]), number_of((*a)[1])};
     if (!std::isfinite(v.x) || !std::isfinite(v.y))
       c_.fail(n, key(k), "'" + key(k) + "' must be finite numbers [x, y] (" + std::string(unit) + "), got nan or inf");
     return v;

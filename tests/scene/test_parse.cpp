@@ -253,3 +253,16 @@ TEST_CASE("--set on an array section whose file entries are not tables is refuse
   e = fail_with(t, {"inlet.0.velocity=1"});
   CHECK(e.where == "s.toml:1");
 }
+
+TEST_CASE("an integer beyond 2^53 is read as the nearest double (fuzz regression)", "[unit]") {
+  // tests/fuzz/corpus/scene/regression_integer_beyond_2p53.toml: toml++'s value<double>() is
+  // empty for such an integer (not exact in double) and the parser threw bad_optional_access.
+  auto s = parse_scene_text(kBase, "s.toml", {"fluid.density=13333333333333333"});
+  CHECK(s.fluid.density == 13333333333333333.0);
+  auto e = fail_with(std::string(kGrains) + "[grains]\npolydispersity = 13333333333333333\n");
+  CHECK(e.key == "grains.polydispersity");
+  CHECK(std::string(e.what()).find("out of range") != std::string::npos);
+  auto big = parse_scene_text(kBase, "s.toml", {"domain.size=[9007199254740993, 1]"});  // a pair (vec2)
+  CHECK(big.lx == 9007199254740992.0);
+  CHECK_NOTHROW(parse_scene_text(kBase, "s.toml", {"analysis.profile_heights=[9007199254740993]"}));
+}
