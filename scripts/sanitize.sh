@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# The test suite under AddressSanitizer + UndefinedBehaviorSanitizer (clang), and the libFuzzer
+# targets of tests/fuzz/ built in the same tree (JE_FUZZ=ON; scripts/fuzz.sh runs them).
+# Usage: scripts/sanitize.sh [ci|fast|build|configure]
+#   fast (default): ctest label `fast`, every test but the lbm_vectorisation_factor check (it reads
+#                   GCC's report and skips under clang)
+#   ci:             the `fast` label without the tests listed in SLOW_UNDER_ASAN below, the subset
+#                   .ci/run calls to stay inside its time budget
+#   build:          configure and build only
+#   configure:      configure build-asan/ only (scripts/fuzz.sh then builds its two targets)
+# Build: build-asan/, clang, -O1 -g, -fsanitize=address,undefined -fno-sanitize-recover=undefined
+# (the first UB report fails the test). OpenMP is LLVM's libomp (clang's -fopenmp=libomp, as
+# CMake's FindOpenMP picks it for clang). One LeakSanitizer suppression, with its reason, in
+# scripts/lsan.supp (a leak inside Mesa's OSMesa); none for ASan or UBSan.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+mode="${1:-fast}"
+scripts/install-deps.sh --with-clang
+san="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+launcher=()
+if command -v ccache >/dev/null; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+fi
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_COMPILER=clang++ "${launcher[@]}" \
+  -DCMAKE_CXX_FLAGS="$san" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+  -DCMAKE_EXE_LINKER_FLAGS="$san" -DJE_NATIVE=OFF -DJE_FUZZ=ON >/dev/null
+if [[ "$mode" == "configure" ]]; then exit 0; fi
+cmake --build build-asan -j"$(nproc)"
+if [[ "$mode" == "build" ]]; then exit 0; fi
+
+# halt_on_error: the first report fails the test; detect_leaks: LeakSanitizer is on (the default
+# on x86_64 Linux, stated so it is not lost); print_stacktrace for UBSan's reports.
+export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
+# Tests left out of the CI subset (ctest -E regex), each with its reason:
+SLOW_UNDER_ASAN=""
+exclude=()
+if [[ "$mode" == "ci" && -n "$SLOW_UNDER_ASAN" ]]; then exclude=(-E "$SLOW_UNDER_ASAN"); fi
+cd build-asan
+ctest --output-on-failure -j"$(nproc)" --timeout 1500 -L fast "${exclude[@]}"
