@@ -225,7 +225,8 @@ void DemSolver::contacts_impl(double dt) {
           c.inv_m_j = 0;
           c.inv_i_i = ii[i];
           c.inv_i_j = 0;
-          double* wxi = wall_xi_.data() + i * n_walls_;
+          // (no history: wall_xi_ is empty, its data() null, and null + offset is undefined)
+          double* wxi = WallLaw::kHasHistory ? wall_xi_.data() + i * n_walls_ : nullptr;
           std::size_t wk = 0;  // wall index: planes, then segments
           // clang 14 does not capture into this OpenMP region (inside a generic lambda) what only
           // the lambda below names ("reference to local variable declared in enclosing function"):
