@@ -2,10 +2,9 @@
 # The test suite under AddressSanitizer + UndefinedBehaviorSanitizer (clang), and the libFuzzer
 # targets of tests/fuzz/ built in the same tree (JE_FUZZ=ON; scripts/fuzz.sh runs them).
 # Usage: scripts/sanitize.sh [ci|fast|build|configure]
-#   fast (default): ctest label `fast`, every test but the lbm_vectorisation_factor check (it reads
-#                   GCC's report and skips under clang)
-#   ci:             the `fast` label without the tests listed in SLOW_UNDER_ASAN below, the subset
-#                   .ci/run calls to stay inside its time budget
+#   fast (default): ctest label `fast` but the tests in EXCLUDE below; the vectorisation-factor
+#                   check reads GCC's report and skips under clang
+#   ci:             the same subset (.ci/run; it fits the CI budget, docs/testing.md)
 #   build:          configure and build only
 #   configure:      configure build-asan/ only (scripts/fuzz.sh then builds its two targets)
 # Build: build-asan/, clang, -O1 -g, -fsanitize=address,undefined -fno-sanitize-recover=undefined
@@ -15,6 +14,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mode="${1:-fast}"
+case "$mode" in fast|ci|build|configure) ;; *) echo "sanitize: unknown mode '$mode'" >&2; exit 2 ;; esac
 scripts/install-deps.sh --with-clang
 san="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
 launcher=()
@@ -34,9 +34,11 @@ if [[ "$mode" == "build" ]]; then exit 0; fi
 export ASAN_OPTIONS="halt_on_error=1:detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
-# Tests left out of the CI subset (ctest -E regex), each with its reason:
-SLOW_UNDER_ASAN=""
-exclude=()
-if [[ "$mode" == "ci" && -n "$SLOW_UNDER_ASAN" ]]; then exclude=(-E "$SLOW_UNDER_ASAN"); fi
+# Tests left out (ctest -E regex), each with its reason:
+#   mpirun: the MPI study test runs test_app under mpirun; Open MPI 4.1 (Debian 12) leaks in
+#   MPI_Init/MPI_Finalize, in its own libmpi and in plugins it has unloaded by exit (reported as
+#   <unknown module>, so no suppression can name them); the study itself runs under ASan in the
+#   `--jobs 2` test without MPI
+EXCLUDE="mpirun"
 cd build-asan
-ctest --output-on-failure -j"$(nproc)" --timeout 1500 -L fast "${exclude[@]}"
+ctest --output-on-failure -j"$(nproc)" --timeout 1500 -L fast -E "$EXCLUDE"

@@ -241,7 +241,7 @@ TEST_CASE("a key's line is kept for checks made after parsing (preflight)", "[un
   CHECK(std::string(e.what()) == "refine");
 }
 
-TEST_CASE("--set on an array section whose file entries are not tables is refused (fuzz regression)", "[unit]") {
+TEST_CASE("an override on an array section whose file entries are not tables is refused (fuzz regression)", "[unit]") {
   // tests/fuzz/corpus/scene/regression_set_on_non_table_inlet.toml: apply_override bound a
   // reference to the null table of `inlet = [1]` (UBSan: reference binding to null pointer).
   std::string t = std::string("inlet = [1]\n") + kBase;
