@@ -169,10 +169,16 @@ void Section::read(const Key& k, SceneSpec& s, std::size_t entry) const {
   k.set(s, entry, v);
 }
 
+// A TOML number (is_number()) as double. toml++'s value<double>() is empty for an integer beyond
+// 2^53 (not exact in double), so an integer is converted here, to the nearest double.
+static double number_of(const toml::node& n) {
+  return n.is_integer() ? double(n.as_integer()->get()) : n.as_floating_point()->get();
+}
+
 double Section::number(const Key& k, const toml::node& n) const {
   const std::string K = key(k.name), unit = k.unit;
   if (!n.is_number()) c_.fail(&n, K, "'" + K + "' must be a number (" + unit + "), got " + type_name(n));
-  double v = n.value<double>().value();
+  double v = number_of(n);
   if (!std::isfinite(v)) c_.fail(&n, K, "'" + K + "' must be finite");
   if (v < k.lo || v > k.hi || (k.lo_open && v == k.lo)) {
     std::ostringstream os;
@@ -229,7 +235,7 @@ Value Section::value_of(const Key& k, const toml::node& n) const {
       if (!a) c_.fail(&n, K, "'" + K + "' must be a list of numbers");
       for (auto& e : *a) {
         if (!e.is_number()) c_.fail(&e, K, "'" + K + "' entries must be numbers");
-        const double v = e.value<double>().value();
+        const double v = number_of(e);
         if (!std::isfinite(v)) c_.fail(&e, K, "'" + K + "' entries must be finite numbers (got nan or inf)");
         out.push_back(v);
       }
@@ -239,7 +245,7 @@ Value Section::value_of(const Key& k, const toml::node& n) const {
       auto* a = n.as_array();
       if (!a || a->size() != 2 || !(*a)[0].is_number() || !(*a)[1].is_number())
         c_.fail(&n, K, "'" + K + "' must be a pair of numbers [x, y] (" + unit + ")");
-      const Vec2 v{(*a)[0].value<double>().value(), (*a)[1].value<double>().value()};
+      const Vec2 v{number_of((*a)[0]), number_of((*a)[1])};
       if (!std::isfinite(v.x) || !std::isfinite(v.y))
         c_.fail(&n, K, "'" + K + "' must be finite numbers [x, y] (" + unit + "), got nan or inf");
       return v;
@@ -284,12 +290,16 @@ void apply_override(toml::table& root, Ctx& ctx, const std::string& ov) {
     if (parts[0] == si.name) array_section = si.array;
   if (array_section) {
     auto* arr = sec ? sec->as_array() : nullptr;
+    if (arr)  // the file's entries may be anything (inlet = [1]): refused as the file check would
+      for (auto& e : *arr)
+        if (!e.is_table())
+          throw InputError(ctx.where(&e), parts[0], "'" + parts[0] + "' entries must be tables [[" + parts[0] + "]]");
     if (!arr || arr->empty())
       throw InputError("--set " + ov, path, "the scene has no [[" + parts[0] + "]] entry to override");
     if (parts.size() == 3) {
       char* end = nullptr;
       long i = std::strtol(parts[1].c_str(), &end, 10);
-      if (*end || i < 0 || std::size_t(i) >= arr->size())
+      if (parts[1].empty() || *end || i < 0 || std::size_t(i) >= arr->size())
         throw InputError("--set " + ov, path, "entry index '" + parts[1] + "' out of range (the scene has " +
                                                  std::to_string(arr->size()) + " [[" + parts[0] + "]] entries)");
       set_in(*(*arr)[std::size_t(i)].as_table(), parts[2]);

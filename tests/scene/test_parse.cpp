@@ -270,4 +270,28 @@ TEST_CASE("a lower layer's DomainError is named by the scene key it comes from, 
   // magic s_q: the switch is the key to change
   auto m = parse_scene_text(kBase, "s.toml", {"fluid.mrt_magic_sq=true"});
   CHECK(scene_key_of(m, DomainError("lbm", "mrt.s_q", "x")) == "fluid.mrt_magic_sq");
+TEST_CASE("an override on an array section whose file entries are not tables is refused (fuzz regression)", "[unit]") {
+  // tests/fuzz/corpus/scene/regression_set_on_non_table_inlet.toml: apply_override bound a
+  // reference to the null table of `inlet = [1]` (UBSan: reference binding to null pointer).
+  std::string t = std::string("inlet = [1]\n") + kBase;
+  t.erase(t.find("[[inlet]]"));
+  auto e = fail_with(t, {"inlet.velocity=1"});
+  CHECK(e.key == "inlet");
+  CHECK(e.where == "s.toml:1");
+  CHECK(std::string(e.what()).find("entries must be tables [[inlet]]") != std::string::npos);
+  e = fail_with(t, {"inlet.0.velocity=1"});
+  CHECK(e.where == "s.toml:1");
+}
+
+TEST_CASE("an integer beyond 2^53 is read as the nearest double (fuzz regression)", "[unit]") {
+  // tests/fuzz/corpus/scene/regression_integer_beyond_2p53.toml: toml++'s value<double>() is
+  // empty for such an integer (not exact in double) and the parser threw bad_optional_access.
+  auto s = parse_scene_text(kBase, "s.toml", {"fluid.density=13333333333333333"});
+  CHECK(s.fluid.density == 13333333333333333.0);
+  auto e = fail_with(std::string(kGrains) + "[grains]\npolydispersity = 13333333333333333\n");
+  CHECK(e.key == "grains.polydispersity");
+  CHECK(std::string(e.what()).find("out of range") != std::string::npos);
+  auto big = parse_scene_text(kBase, "s.toml", {"domain.size=[9007199254740993, 1]"});  // a pair (vec2)
+  CHECK(big.lx == 9007199254740992.0);
+  CHECK_NOTHROW(parse_scene_text(kBase, "s.toml", {"analysis.profile_heights=[9007199254740993]"}));
 }
