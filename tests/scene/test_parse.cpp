@@ -270,6 +270,8 @@ TEST_CASE("a lower layer's DomainError is named by the scene key it comes from, 
   // magic s_q: the switch is the key to change
   auto m = parse_scene_text(kBase, "s.toml", {"fluid.mrt_magic_sq=true"});
   CHECK(scene_key_of(m, DomainError("lbm", "mrt.s_q", "x")) == "fluid.mrt_magic_sq");
+}
+
 TEST_CASE("an override on an array section whose file entries are not tables is refused (fuzz regression)", "[unit]") {
   // tests/fuzz/corpus/scene/regression_set_on_non_table_inlet.toml: apply_override bound a
   // reference to the null table of `inlet = [1]` (UBSan: reference binding to null pointer).
