@@ -53,6 +53,12 @@ struct StepStats {
   double kinetic_energy = 0;     // sum m v^2/2 + I w^2/2 (J/m), after the step
   std::size_t contacts = 0;      // touching pairs + wall contacts
   bool rebuilt = false;          // the Verlet list was rebuilt in this step
+  // field by field for a checkpoint: a raw copy would carry the 7 padding bytes after `rebuilt`,
+  // whose contents are indeterminate (two equal states gave different checkpoint bytes)
+  template <class A>
+  void checkpoint(A& a) {
+    a(max_overlap_ratio, kinetic_energy, contacts, rebuilt);
+  }
 };
 
 class DemSolver {
