@@ -23,7 +23,7 @@ if command -v ccache >/dev/null; then
 fi
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_COMPILER=clang++ "${launcher[@]}" \
-  -DCMAKE_CXX_FLAGS="$san" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+  -DCMAKE_CXX_FLAGS="$san" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" \
   -DCMAKE_EXE_LINKER_FLAGS="$san" -DJE_NATIVE=OFF -DJE_FUZZ=ON >/dev/null
 if [[ "$mode" == "configure" ]]; then exit 0; fi
 cmake --build build-asan -j"$(nproc)"

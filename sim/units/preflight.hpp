@@ -96,7 +96,7 @@ std::string format_table(const Preflight& p);
 // resolution, in cells per mean grain diameter, each against the ladder's finest level (%): the
 // onset time and the critical inlet velocity of the reduced onset scenes (moving grains), and the
 // largest of the fixed bed's peak wall shear, pressure peak and load on its most loaded grains.
-// NaN: not measured at that level. The rows, their ladders and date are in preflight.cpp.
+// NaN: not measured at that level. The rows, their ladders and date are in measured_errors.cpp.
 struct MeasuredResolutionError {
   double cells_per_mean_diameter;
   double onset_time_pct, critical_velocity_pct, fixed_bed_pct;

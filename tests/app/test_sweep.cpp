@@ -477,7 +477,9 @@ TEST_CASE("the same study under mpirun -n 2 gives the same results.csv as locall
 // mpirun -n 2: every case finishes and both give the same results.csv, bit for bit in every
 // column but the wall time (same binary, same scene, same seed, 1 thread per case: the
 // determinism standard). Minutes each; the figures the README reports come from these studies.
-static void quick_study_both_ways(const std::string& name) {
+// with_mpi = false runs the local half only (the critical-velocity study: its mpirun half would
+// add ~2 min to CI for a check quick_onset already makes with the same code path).
+static void quick_study_both_ways(const std::string& name, bool with_mpi = true) {
   if (!binary_supports("run")) {
     WARN("skipped: " JE_BINARY " has no working 'run' subcommand");
     return;
@@ -497,6 +499,7 @@ static void quick_study_both_ways(const std::string& name) {
   REQUIRE(local.rows() == 8);
   for (auto& r : local.cells()) CHECK(cell(local, r, "status") == "ok");
   CHECK(fs::exists(d / "local/summary.csv"));
+  if (!with_mpi) return;
   bool mpi = std::system("command -v mpirun > /dev/null 2>&1") == 0;
 #ifndef JE_HAVE_MPI
   mpi = false;
@@ -517,7 +520,6 @@ TEST_CASE("quick_onset study: --jobs 2 and mpirun -n 2 give the same results.csv
   quick_study_both_ways("quick_onset");
 }
 
-TEST_CASE("quick_critical_velocity study: --jobs 2 and mpirun -n 2 give the same results.csv",
-          "[integration][studies]") {
-  quick_study_both_ways("quick_critical_velocity");
+TEST_CASE("quick_critical_velocity study: every case finishes with --jobs 2", "[integration][studies]") {
+  quick_study_both_ways("quick_critical_velocity", /*with_mpi=*/false);
 }

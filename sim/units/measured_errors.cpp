@@ -1,0 +1,94 @@
+// The errors a "merely inaccurate" resolution warning quotes (split out of preflight.cpp, whose
+// warnings call measured_error_text).
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "sim/units/preflight.hpp"
+
+namespace je::units {
+
+// ---------------------------------------------------------------------------------------
+// Errors measured per resolution (issue 11 item 7): what a "merely inaccurate" resolution
+// warning quotes. Source: the ladders of docs/tradeoff.md ("Measured ladders"), run on
+// 2026-12-16 with `jeterosion tradeoff` (1 thread per case, the current velocity inlet), each
+// error against that ladder's finest finished level:
+//   onset:    erosion_onset.toml --set onset.stop_at_onset=true, levels 4.19, 6.45, 8.7, 12.9, 17.4
+//             cells per mean diameter: error of the onset time against 17.4 cells (12.9 cells is
+//             dx = 0.23 mm, the paper's cell size; same first mover, grain 258, at every level)
+//   critical: critical_velocity.toml with the quick study's ramp (0.30 m/s + 0.05 m/s^2, seed 1),
+//             6.57 and 9.2 cells, viscosities 5e-5 and 4e-5 m^2/s: the larger error of the critical
+//             inlet velocity against 9.2 cells (a lower bound: no 13-cell level was affordable)
+//   fixed:    jet_fixed_bed_ci.toml --cells-per-d 4.35,6.5,9.2,13,18.4: the largest error of peak
+//             wall shear, pressure peak and mean load of the 3 most loaded grains, against 18.4
+// All three use 3 mm beds of polydispersity 1.5 and hydraulic radius factor 0.8, so a level of
+// c cells per mean diameter has 0.64 c cells across the smallest hydraulic diameter. NaN: that
+// ladder has no level there.
+// ---------------------------------------------------------------------------------------
+namespace {
+std::string fmt(double v, int prec) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*g", prec, v);
+  return b;
+}
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kOnsetFinest = 17.4, kCriticalFinest = 9.2, kFixedFinest = 18.4;
+}  // namespace
+
+const std::vector<MeasuredResolutionError>& measured_resolution_errors() {
+  static const std::vector<MeasuredResolutionError> rows = {
+      // cells/D, onset time %, critical velocity %, fixed bed %
+      {4.19, 8.5, kNaN, kNaN},   // onset 0.3164 s against 0.2915 s
+      {4.36, kNaN, kNaN, 21.0},  // grain load 0.1009 against 0.0833 N/m (shear 11 %, pressure 9.7 %)
+      {6.45, 2.4, kNaN, kNaN},   // onset 0.2986 s
+      {6.51, kNaN, kNaN, 6.5},   // wall shear 8.25 against 7.75 Pa (load 5.8 %, pressure 0.9 %)
+      {6.57, kNaN, 1.3, kNaN},   // u_c 0.4276 against 0.4332 m/s at nu 4e-5 (0.2 % at 5e-5)
+      {8.7, 0.3, kNaN, kNaN},    // onset 0.2924 s
+      {9.2, kNaN, kNaN, 1.5},    // wall shear 7.86 Pa (load 0.5 %, pressure 0.6 %)
+      {12.9, 0.33, kNaN, kNaN},  // onset 0.2925 s
+      {13.0, kNaN, kNaN, 1.4},   // wall shear 7.64 Pa (pressure 0.6 %, load 0.5 %)
+  };
+  return rows;
+}
+
+std::string measured_error_text(double cells, bool moving_grains) {
+  const auto& rows = measured_resolution_errors();
+  // the nearest level at or below `cells` with a value of this metric, else the coarsest with one
+  auto pick = [&](double MeasuredResolutionError::*m, bool& below) -> const MeasuredResolutionError* {
+    const MeasuredResolutionError *at = nullptr, *coarsest = nullptr;
+    for (auto& r : rows) {
+      if (!std::isfinite(r.*m)) continue;
+      if (!coarsest || r.cells_per_mean_diameter < coarsest->cells_per_mean_diameter) coarsest = &r;
+      if (r.cells_per_mean_diameter <= cells * (1 + 1e-9) &&
+          (!at || r.cells_per_mean_diameter > at->cells_per_mean_diameter))
+        at = &r;
+    }
+    below = !at;
+    return at ? at : coarsest;
+  };
+  auto one = [&](double MeasuredResolutionError::*m, const char* what, double finest) {
+    bool below = false;
+    const auto* r = pick(m, below);
+    if (!r) return std::string();
+    return std::string(what) + " " + fmt(r->*m, 2) + " %" + (below ? " or more" : "") + " at " +
+           fmt(r->cells_per_mean_diameter, 3) + " cells (against " + fmt(finest, 3) + ")";
+  };
+  std::string parts;
+  auto join = [&](std::string x) {
+    if (x.empty()) return;
+    parts += (parts.empty() ? "" : "; ") + x;
+  };
+  if (moving_grains) {
+    join(one(&MeasuredResolutionError::onset_time_pct, "onset time", kOnsetFinest));
+    join(one(&MeasuredResolutionError::critical_velocity_pct, "critical inlet velocity", kCriticalFinest));
+  }
+  join(one(&MeasuredResolutionError::fixed_bed_pct, "wall shear, pressure and grain loads of a fixed bed",
+           kFixedFinest));
+  if (parts.empty()) return "no error has been measured at this resolution";
+  return "at " + fmt(cells, 3) + " cells per mean grain diameter the accuracy ladders (docs/tradeoff.md, " +
+         "3 mm beds, 2026-12-16) measured errors against their finest level of: " + parts;
+}
+
+}  // namespace je::units
