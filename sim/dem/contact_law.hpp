@@ -88,14 +88,22 @@ struct NoShear {
   static void apply(const ContactParams&, const PairInput&, double, double, PairForce&) {}
 };
 
+// Tangent t = (-n_y, n_x), slip velocity v_t at the contact point and the inverse tangential
+// mass 1/m_t = 1/m_i + 1/m_j + R_i^2/I_i + R_j^2/I_j: what every shear law starts from.
+struct TangentialKinematics {
+  double tx, ty, vt, inv_mt;
+};
+inline TangentialKinematics tangential_of(const PairInput& c) {
+  const double tx = -c.ny, ty = c.nx;
+  return {tx, ty, c.dvx * tx + c.dvy * ty + c.omega_i * c.r_i + c.omega_j * c.r_j,
+          c.inv_m_i + c.inv_m_j + c.r_i * c.r_i * c.inv_i_i + c.r_j * c.r_j * c.inv_i_j};
+}
+
 // Viscous-regularised Coulomb (Schaefer, Dippel & Wolf 1996), with the one-step cap above.
 struct ShearViscousCoulomb {
   static void apply(const ContactParams& p, const PairInput& c, double fn, double dt,
                     PairForce& out) {
-    const double tx = -c.ny, ty = c.nx;
-    const double vt = c.dvx * tx + c.dvy * ty + c.omega_i * c.r_i + c.omega_j * c.r_j;
-    const double inv_mt =
-        c.inv_m_i + c.inv_m_j + c.r_i * c.r_i * c.inv_i_i + c.r_j * c.r_j * c.inv_i_j;
+    const auto [tx, ty, vt, inv_mt] = tangential_of(c);
     const double avt = std::abs(vt);
     const double mag = std::min({p.ks * avt, p.mu * fn, avt / (inv_mt * dt)});
     const double ft = vt > 0 ? -mag : mag;  // along t, on i
@@ -130,10 +138,7 @@ inline void spring_dashpot_coulomb(double kt, double c_visc, double mu, const Pa
 struct ShearSpringViscousCoulomb {
   static void apply(const ContactParams& p, const PairInput& c, double fn, double dt,
                     PairForce& out) {
-    const double tx = -c.ny, ty = c.nx;
-    const double vt = c.dvx * tx + c.dvy * ty + c.omega_i * c.r_i + c.omega_j * c.r_j;
-    const double inv_mt =
-        c.inv_m_i + c.inv_m_j + c.r_i * c.r_i * c.inv_i_i + c.r_j * c.r_j * c.inv_i_j;
+    const auto [tx, ty, vt, inv_mt] = tangential_of(c);
     const double visc = std::min(p.ks, 1.0 / (inv_mt * dt));  // N s/m, capped as above
     detail::spring_dashpot_coulomb(p.kt, visc, p.mu, c, fn, dt, vt, tx, ty, out);
   }
@@ -149,10 +154,7 @@ struct ShearSpringViscousCoulomb {
 struct ShearSpringCoulomb {
   static void apply(const ContactParams& p, const PairInput& c, double fn, double dt,
                     PairForce& out) {
-    const double tx = -c.ny, ty = c.nx;
-    const double vt = c.dvx * tx + c.dvy * ty + c.omega_i * c.r_i + c.omega_j * c.r_j;
-    const double inv_mt =
-        c.inv_m_i + c.inv_m_j + c.r_i * c.r_i * c.inv_i_i + c.r_j * c.r_j * c.inv_i_j;
+    const auto [tx, ty, vt, inv_mt] = tangential_of(c);
     const double m_t = 1.0 / inv_mt;
     const double visc = std::min(2.0 * p.damping_ratio * std::sqrt(m_t * p.ks), m_t / dt);
     detail::spring_dashpot_coulomb(p.ks, visc, p.mu, c, fn, dt, vt, tx, ty, out);
