@@ -1,8 +1,9 @@
-// Cost model: counts from the scene, coefficients per stage, calibration (see cost_model.hpp).
+// Cost model: counts from the scene, coefficients per stage, the calibration file (see cost_model.hpp;
+// the measurement itself is cost_calibration.cpp).
 #include "app/cost_model.hpp"
+#include "app/cost_model_detail.hpp"
 
-#include <omp.h>
-
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,11 +13,8 @@
 #include <numbers>
 #include <sstream>
 
-#include "render/frame_renderer.hpp"
-#include "sim/dem/bed.hpp"
 #include "sim/io/files.hpp"
 #include "sim/io/json.hpp"
-#include "sim/scene/parse.hpp"
 #include "sim/simulation/simulation.hpp"
 #include "sim/units/preflight.hpp"
 
@@ -24,9 +22,9 @@ namespace fs = std::filesystem;
 
 namespace je::app {
 
-namespace {
-const char* kModels[] = {"bgk", "trt", "mrt"};
-const char* kPrecisions[] = {"double", "float"};
+namespace cost_detail {
+const char* const kModels[] = {"bgk", "trt", "mrt"};
+const char* const kPrecisions[] = {"double", "float"};
 std::string cell_key(int model, int precision) {
   return std::string(kModels[std::clamp(model, 0, 2)]) + "/" + kPrecisions[std::clamp(precision, 0, 1)];
 }
@@ -38,7 +36,8 @@ double perimeter_cells(const std::vector<double>& rh, double dx) {
   for (double r : rh) p += 2 * std::numbers::pi * r / dx;
   return p;
 }
-}  // namespace
+}  // namespace cost_detail
+using namespace cost_detail;
 
 // ---------------------------------------------------------------------------------------
 // [SECTION] Counts
@@ -118,7 +117,7 @@ CostPrediction predict(const CostInputs& in, const CostCoefficients& c) {
   const double cc = it != c.c_cell.end() ? it->second : 0.0;
   p.stage_s["setup"] = c.t_setup;
   p.stage_s["bed"] = in.generated_grains * c.c_bed_grain;
-  p.stage_s["settle"] = in.settle_steps * in.grains * c.c_grain_dry;
+  p.stage_s["settle"] = in.settle_steps * (in.grains * c.c_grain_dry + c.c_dem_step);
   if (in.fluid) {
     p.stage_s["lbm"] = in.steps * in.cells * cc;
     const double m = link_memory_factor(in.lattice_bytes);
@@ -127,7 +126,7 @@ CostPrediction predict(const CostInputs& in, const CostCoefficients& c) {
     p.stage_s["dem"] = in.steps * in.subcycles * in.grains * c.c_grain;
     p.stage_s["frames"] = in.frames * (in.cells * c.c_field + in.pixels * c.c_pixel);
   } else {
-    p.stage_s["dem"] = in.steps * in.grains * c.c_grain_dry;
+    p.stage_s["dem"] = in.steps * (in.grains * c.c_grain_dry + c.c_dem_step);
   }
   for (auto& [k, v] : p.stage_s) p.wall_s += v;
   p.data_memory_bytes = predict_memory_bytes(in);
@@ -154,7 +153,10 @@ CostCoefficients default_coefficients(int threads) {
   c.c_fixed = 4.3e-9;
   c.c_moving = 2.9e-8;
   c.c_grain = 7.6e-8;
-  c.c_grain_dry = 7.6e-8;
+  // dry DEM: the line through grain_pile.toml (6 grains, 7.2 us per step) and bed_small.toml
+  // (69 grains, 9.1 us per step), quiet, 2 threads (scripts/cost_model_check.sh, time loop alone)
+  c.c_grain_dry = 3.0e-8;
+  c.c_dem_step = 7.0e-6;
   c.c_bed_grain = 5.8e-3;
   c.c_field = 1.0e-8;
   c.c_pixel = 3.5e-8;
@@ -166,7 +168,7 @@ CostCoefficients default_coefficients(int threads) {
     c.c_moving *= f;
     c.c_grain *= f;
     c.c_field *= f;
-    c.threads = threads;
+    c.threads = threads;  // c_dem_step: fork/join cost, not scaled
   }
   return c;
 }
@@ -180,7 +182,7 @@ std::string cost_model_path() {
   return "";
 }
 
-namespace {
+namespace cost_detail {
 io::Json to_json(const CostCoefficients& c) {
   io::Json j = io::Json::object();
   for (auto& [k, v] : c.c_cell) j["c_cell_s_per_cell_step"][k] = v;
@@ -188,6 +190,7 @@ io::Json to_json(const CostCoefficients& c) {
   j["c_moving_s_per_link_cell_step"] = c.c_moving;
   j["c_grain_s_per_grain_substep"] = c.c_grain;
   j["c_grain_dry_s_per_grain_step"] = c.c_grain_dry;
+  j["c_dem_step_s_per_dry_step"] = c.c_dem_step;
   j["c_bed_s_per_generated_grain"] = c.c_bed_grain;
   j["c_field_s_per_cell_frame"] = c.c_field;
   j["c_pixel_s_per_pixel_frame"] = c.c_pixel;
@@ -220,6 +223,7 @@ bool parse_block(const std::string& text, int threads, CostCoefficients& c) {
   ok = num("c_field_s_per_cell_frame", c.c_field) && ok;
   ok = num("c_pixel_s_per_pixel_frame", c.c_pixel) && ok;
   ok = num("t_setup_s", c.t_setup) && ok;
+  if (double v; num("c_dem_step_s_per_dry_step", v)) c.c_dem_step = v;  // optional: files written before it keep the default
   c.threads = threads;
   return ok;
 }
@@ -229,7 +233,7 @@ std::string read_text(const std::string& path) {
   ss << f.rdbuf();
   return ss.str();
 }
-}  // namespace
+}  // namespace cost_detail
 
 CostCoefficients load_coefficients(int threads, std::string* source) {
   const std::string path = cost_model_path();
@@ -284,186 +288,6 @@ std::string format_prediction(const CostPrediction& p) {
                 p.data_memory_bytes * 1e-6, p.source.c_str(),
                 p.upper_bound ? "; the run may stop earlier (at onset or when steady)" : "");
   return b;
-}
-
-// ---------------------------------------------------------------------------------------
-// [SECTION] Calibration: each coefficient from the step plan's own stage timers.
-// ---------------------------------------------------------------------------------------
-namespace {
-std::string box_scene(const char* model, const char* prec, double duration, const std::string& extra,
-                      const char* effects) {
-  char b[1024];
-  std::snprintf(b, sizeof b, R"([scene]
-name = "cost_calibration"
-effects = [%s]
-duration = %g
-[domain]
-size = [0.12, 0.06]
-dx = 3e-4
-[fluid]
-density = 1000.0
-viscosity = 1e-4
-collision = "%s"
-precision = "%s"
-lattice_speed = 10.0
-[boundary]
-left = "outlet"
-right = "outlet"
-bottom = "wall"
-top = "wall"
-[[inlet]]
-side = "top"
-center = 0.06
-width = 0.005
-profile = "poiseuille"
-velocity = 0.3
-)",
-                effects, duration, model, prec);
-  return b + extra;
-}
-double stage_sum(const sim::Simulation& s, std::initializer_list<const char*> names) {
-  double t = 0;
-  for (auto& st : s.plan().stages())
-    for (auto* n : names)
-      if (st.name == n) t += st.seconds;
-  return t;
-}
-}  // namespace
-
-CostCoefficients calibrate_cost_model(bool quick) {
-  const int threads = omp_get_max_threads();
-  CostCoefficients c = default_coefficients(2);
-  c.threads = threads;
-  const double dur = quick ? 0.004 : 0.015;  // 133 or 500 steps at dt = 3e-5 s
-  const int reps = quick ? 1 : 3;
-  std::printf("cost model calibration (%d threads; 400 x 200 cells)\n", threads);
-  // fluid: c_cell per model and precision (stream_collide + boundary + guard)
-  for (int m = 0; m < 3; ++m)
-    for (int p = 0; p < 2; ++p) {
-      auto spec = scene::parse_scene_text(box_scene(kModels[m], kPrecisions[p], dur, "", "\"fluid\""), "calibration");
-      double best = HUGE_VAL;
-      for (int rep = 0; rep < reps; ++rep) {  // best of reps: the least load-disturbed
-        sim::Simulation s(spec);
-        while (!s.finished()) s.step();
-        const double t = stage_sum(s, {"lbm.stream_collide", "lbm.boundary", "probe.guard"});
-        best = std::min(best, t / (double(s.steps()) * double(s.cells())));
-      }
-      c.c_cell[cell_key(m, p)] = best;
-      std::printf("  %-12s %.3g s per cell-step (%.1f MLUPS)\n", cell_key(m, p).c_str(), c.c_cell[cell_key(m, p)],
-                  1e-6 / c.c_cell[cell_key(m, p)]);
-    }
-  // fixed disks: 40 obstacles of radius 2 mm
-  {
-    std::string ob;
-    for (int i = 0; i < 20; ++i)
-      for (int k = 0; k < 2; ++k) {
-        char e[128];
-        std::snprintf(e, sizeof e, "[[obstacle]]\ncenter = [%g, %g]\nradius = 0.002\n", 0.004 + 0.0058 * i,
-                      0.003 + 0.005 * k);
-        ob += e;
-      }
-    auto spec = scene::parse_scene_text(box_scene("mrt", "double", dur, ob, "\"fluid\", \"obstacles\""), "calibration");
-    const double links = perimeter_cells(sim::load_fixed_disks(spec).rh, spec.dx);
-    c.c_fixed = HUGE_VAL;
-    for (int rep = 0; rep < reps; ++rep) {
-      sim::Simulation s(spec);
-      while (!s.finished()) s.step();
-      const double m = link_memory_factor(double(s.cells()) * 2 * 9 * 8);
-      c.c_fixed = std::min(c.c_fixed, stage_sum(s, {"coupling.fixed_links"}) / (double(s.steps()) * links * m));
-    }
-    std::printf("  fixed links  %.3g s per link-cell-step\n", c.c_fixed);
-  }
-  // coupled grains: 2 rows of 38 grains (D 3 mm) resting on the bottom wall
-  {
-    std::string gr = "[grains]\ndensity = 2230.0\nkn = 1.1e5\nks = 1.1e5\nrestitution = 0.5\nfriction = 0.3\n"
-                     "[gravity]\ng = [0.0, -9.81]\n[coupling]\nwall = \"bouzidi\"\nmax_subcycles = 2\n";
-    for (int i = 0; i < 38; ++i)
-      for (int k = 0; k < 2; ++k) {
-        char e[160];
-        std::snprintf(e, sizeof e, "[[grain]]\ncenter = [%g, %g]\nradius = 0.0015\n", 0.0025 + 0.00305 * i + 0.0015 * k,
-                      0.0015 + 0.0026 * k);
-        gr += e;
-      }
-    auto spec = scene::parse_scene_text(
-        box_scene("mrt", "double", dur, gr, "\"fluid\", \"grains\", \"gravity\", \"coupling\""), "calibration");
-    const double links = perimeter_cells(sim::load_grains(spec).rh, spec.dx);
-    c.c_moving = c.c_grain = HUGE_VAL;
-    for (int rep = 0; rep < reps; ++rep) {
-      sim::Simulation s(spec);
-      while (!s.finished()) s.step();
-      const double n = double(s.grain_count()), steps = double(s.steps()), sub = s.plan().subcycles();
-      const double m = link_memory_factor(double(s.cells()) * 2 * 9 * 8);
-      c.c_moving =
-          std::min(c.c_moving, stage_sum(s, {"coupling.grain_links", "coupling.solid_map"}) / (steps * links * m));
-      c.c_grain = std::min(c.c_grain, stage_sum(s, {"dem.body_force", "dem.neighbours", "dem.contacts",
-                                                    "dem.integrate", "probe.onset"}) / (steps * sub * n));
-    }
-    c.c_grain_dry = c.c_grain;  // settling runs the same DEM kernels, one step per grain-step
-    std::printf("  moving links %.3g s per link-cell-step; DEM %.3g s per grain-substep\n", c.c_moving, c.c_grain);
-  }
-  // generated bed: deposition of a small Table-1 bed
-  {
-    dem::BedSpec b;
-    b.width = 0.06;
-    b.height = quick ? 0.008 : 0.015;
-    b.mean_diameter = 3e-3;
-    b.polydispersity = 1.5;
-    b.density = 2230;
-    b.contact.kn = 1.1e5;
-    b.contact.ks = 1.1e5;
-    b.contact.mu = 0.3;
-    b.settle_speed_fraction = 0.02;
-    b.max_time = 20;
-    b.seed = 2;
-    double t0 = now_s();
-    auto bed = dem::build_bed(b);
-    c.c_bed_grain = (now_s() - t0) / double(std::max<std::size_t>(1, bed.disks.size()));
-    std::printf("  bed          %.3g s per generated grain (%zu grains)\n", c.c_bed_grain, bed.disks.size());
-  }
-  // frames: derived fields and one 1024 x 768 speed frame
-  try {
-    auto spec = scene::parse_scene_text(box_scene("mrt", "double", dur, "", "\"fluid\""), "calibration");
-    sim::Simulation s(spec);
-    for (int i = 0; i < 10; ++i) s.step();
-    double t0 = now_s();
-    for (int i = 0; i < 3; ++i) {
-      s.step();
-      s.compute_fields();
-    }
-    c.c_field = (now_s() - t0) / 3 / double(s.cells());
-    render::FrameRenderer r(1024, 768);
-    render::FrameStyle st;
-    st.lo = 0;
-    st.hi = 0.3f;
-    auto v = s.view();
-    r.render(v, st);  // warm-up (fonts, GL state): not timed
-    t0 = now_s();
-    for (int i = 0; i < 3; ++i) r.render(v, st);
-    c.c_pixel = (now_s() - t0) / 3 / (1024.0 * 768.0);
-    std::printf("  frames       %.3g s per cell (fields), %.3g s per pixel (render)\n", c.c_field, c.c_pixel);
-  } catch (const std::exception& e) {
-    std::printf("  frames       not measured (%s); built-in values kept\n", e.what());
-  }
-  // write: keep the other thread counts' blocks
-  const std::string path = cost_model_path();
-  if (!path.empty()) {
-    std::string old = fs::exists(path) ? read_text(path) : "";
-    io::Json j = io::Json::object();
-    j["about"] = "jeterosion cost model coefficients (app/cost_model.hpp), written by `jeterosion bench`";
-    for (int t = 1; t <= 256; ++t) {
-      if (t == threads) {
-        j["threads"][std::to_string(t)] = to_json(c);
-        continue;
-      }
-      CostCoefficients o = default_coefficients(2);
-      if (!old.empty() && parse_block(old, t, o)) j["threads"][std::to_string(t)] = to_json(o);
-    }
-    std::error_code ec;
-    fs::create_directories(fs::path(path).parent_path(), ec);
-    io::write_file_atomic(path, io::to_text(j));
-    std::printf("  written to %s\n", path.c_str());
-  }
-  return c;
 }
 
 }  // namespace je::app

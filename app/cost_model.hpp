@@ -17,7 +17,11 @@
 // points (a hypothesis about the memory hierarchy, not a measurement of it).
 // "link cells" are the disks' perimeters in cells (sum of 2 pi r_h / dx): the Bouzidi links of a
 // disk are proportional to it. t_bed (generated beds): grains * c_bed_grain (the deposition's
-// cost per grain at Table-1 stiffness); t_settle: settle steps * grains * c_grain_dry.
+// cost per grain at Table-1 stiffness); t_settle: settle steps * (grains * c_grain_dry + c_dem_step).
+// Grains-only scenes: steps * (grains * c_grain_dry + c_dem_step). c_dem_step is the fixed cost of
+// one DEM step whatever the grain count (three stages, each an OpenMP fork/join and a timer:
+// ~7 us at 2 threads, from grain_pile.toml, 6 grains, 7.2 us per step), which dominates small
+// dry scenes; in coupled scenes it is folded into c_grain.
 // Steps are those of the full duration: a run that stops at onset or when steady is shorter,
 // the prediction is then an upper bound (printed "up to").
 // Memory: the process itself, kProcessBytes (the executable, its libraries, OSMesa's software
@@ -63,6 +67,7 @@ struct CostCoefficients {  // seconds per unit
   std::map<std::string, double> c_cell;  // "mrt/double" ... per cell-step
   double c_fixed = 0, c_moving = 0;      // per link-cell-step
   double c_grain = 0, c_grain_dry = 0;   // per grain-substep (coupled), per grain-step (settling)
+  double c_dem_step = 0;                 // per dry DEM step, fixed (fork/joins, timers)
   double c_bed_grain = 0;                // per generated grain
   double c_field = 0, c_pixel = 0;       // per cell and per pixel of a frame
   double t_setup = 0;                    // s

@@ -129,8 +129,22 @@ std::vector<std::pair<std::string, render::Figure>> run_figures(sim::Simulation&
     p.title = "Normalised profiles collapse onto sech\u00b2 (paper Fig. 5)";
     p.xlabel = "y / b_u (-)";
     p.ylabel = "u / u_m (-)";
-    p.series.push_back(line("simulation (all heights)", c.column("y_over_b_half"), c.column("u_over_u_m"), 0x1f77b4,
-                            PlotSeries::Markers, PlotSeries::Circle));
+    // Every height's profile is one point per cell across it (61,000 points at the free_jet.toml
+    // resolution). Drawn as markers that many cost ~280 MB of ImGui vertex buffers for a cloud no
+    // eye resolves; the plot shows every k-th point (at most kMaxMarkers), the CSV keeps them all.
+    constexpr std::size_t kMaxMarkers = 3000;
+    const auto& ce = c.column("y_over_b_half");
+    const auto& cu = c.column("u_over_u_m");
+    const std::size_t stride = std::max<std::size_t>(1, (ce.size() + kMaxMarkers - 1) / kMaxMarkers);
+    std::vector<double> se, su;
+    for (std::size_t i = 0; i < ce.size(); i += stride) {
+      se.push_back(ce[i]);
+      su.push_back(cu[i]);
+    }
+    const std::string label = stride == 1 ? std::string("simulation (all heights)")
+                                          : "simulation (all heights, 1 in " + std::to_string(stride) + " of " +
+                                                std::to_string(ce.size()) + " points)";
+    p.series.push_back(line(label, se, su, 0x1f77b4, PlotSeries::Markers, PlotSeries::Circle));
     std::vector<double> ex, ey;
     for (double e = -3; e <= 3.0001; e += 0.05) {
       ex.push_back(e);

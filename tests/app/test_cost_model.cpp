@@ -62,6 +62,23 @@ TEST_CASE("Cost model: each stage is linear in its counts", "[cost]") {
   CHECK(predict(CostInputs{}, c).memory_bytes == Approx(kProcessBytes));
 }
 
+TEST_CASE("Cost model: a dry DEM step has a fixed cost plus one per grain", "[cost]") {
+  auto c = default_coefficients(2);
+  REQUIRE(c.c_dem_step > 0);
+  CostInputs in;  // grains only: steps are DEM steps
+  in.steps = 1e4;
+  in.grains = 6;
+  const double few = predict(in, c).stage_s["dem"];
+  CHECK(few == Approx(1e4 * (6 * c.c_grain_dry + c.c_dem_step)));
+  in.grains = 0;  // the fork/joins and timers of the step remain
+  CHECK(predict(in, c).stage_s["dem"] == Approx(1e4 * c.c_dem_step));
+  in.grains = 60;
+  CHECK(predict(in, c).stage_s["dem"] - few == Approx(1e4 * 54 * c.c_grain_dry));
+  in.grains = 6;  // settling before a coupled run pays the same per step
+  in.settle_steps = 500;
+  CHECK(predict(in, c).stage_s["settle"] == Approx(500 * (6 * c.c_grain_dry + c.c_dem_step)));
+}
+
 TEST_CASE("Cost model: counts of shipped scenes", "[cost]") {
   auto s = je::scene::load_scene(kScenes + "erosion_onset.toml");
   auto in = cost_inputs(s);
