@@ -11,6 +11,7 @@
 #include <map>
 #include <string>
 
+#include "app/bench_fill.hpp"
 #include "app/commands.hpp"
 #include "app/cost_model.hpp"
 #include "app/run.hpp"
@@ -31,17 +32,25 @@ double now_s() {
 // MLUPS of a scene's full step plan (all stages) over `seconds`.
 struct SceneCost {
   double mlups = 0, ms_per_step = 0;
+  int warmup = 0;
   std::uint64_t cells = 0, fluid_cells = 0;  // lattice cells, of which fluid (end of the window)
   int nx = 0, ny = 0;
   bool float_precision = false;
   std::vector<std::pair<std::string, double>> stage_ms;  // per LBM step, sub-cycles summed
 };
 
-// Runs a shipped scene's full step plan (no output) for `seconds` after 5 warm-up steps.
+// Steps before a moving-grain scene's window: the bed must be moving for the solid map's cost
+// to show (the first steps start from rest; on the paper bed the per-update counts of covers,
+// link rebuilds and re-fractionings reach their settling-phase level, ~100-170 covers and
+// ~300-660 re-fractioned grains per update, within the first 250 updates and stay there up to
+// step 2,500 at least: docs/benchmarks.md).
+constexpr int kGrainWarmup = 200;
+
+// Runs a shipped scene's full step plan (no output) for `seconds` after `warmup` steps.
 // fluid_only: the same lattice with the obstacles effect and its disks removed (the bulk
 // kernel, boundaries and guard as in the bed run), the reference of the fixed-bed ratio.
 SceneCost scene_cost(const std::string& path, const std::vector<std::string>& sets, double seconds,
-                     bool fluid_only) {
+                     bool fluid_only, int warmup) {
   auto spec = scene::load_scene(path, sets);
   if (fluid_only) {
     scene::EffectSet e;
@@ -52,7 +61,7 @@ SceneCost scene_cost(const std::string& path, const std::vector<std::string>& se
   }
   spec.duration = 1e9;
   sim::Simulation s(spec);
-  for (int i = 0; i < 5; ++i) s.step();
+  for (int i = 0; i < warmup; ++i) s.step();
   for (auto& st : s.plan().stages()) st.seconds = 0;
   double t0 = now_s();
   std::uint64_t n = 0;
@@ -63,6 +72,7 @@ SceneCost scene_cost(const std::string& path, const std::vector<std::string>& se
   const double dt = now_s() - t0;
   SceneCost c;
   c.ms_per_step = dt / double(n) * 1e3;
+  c.warmup = warmup;
   c.mlups = double(n) * double(s.cells()) / dt * 1e-6;
   for (auto& st : s.plan().stages()) c.stage_ms.emplace_back(st.name, st.seconds / double(n) * 1e3);
   c.cells = s.cells();
@@ -179,19 +189,21 @@ int bench_main(const BenchOptions& o) {
     for (auto& c : cases) {
       SceneCost sc;
       try {
-        sc = scene_cost(dir + c.file, c.sets, secs * 2, c.fluid_only);
+        const bool moving = c.file == std::string("erosion_onset.toml") || c.file == std::string("erosion_onset_paper.toml");
+        sc = scene_cost(dir + c.file, c.sets, secs * 2, c.fluid_only, moving && !o.quick ? kGrainWarmup : 5);
       } catch (const std::exception& e) {
         std::printf("  %-44s skipped: %s\n", c.label, e.what());
         continue;
       }
-      std::printf("  %-44s %8.1f MLUPS  %8.3f ms/step  (%d x %d cells, %.1f %% fluid)\n", c.label,
-                  sc.mlups, sc.ms_per_step, sc.nx, sc.ny,
-                  100.0 * double(sc.fluid_cells) / double(std::max<std::uint64_t>(1, sc.cells)));
+      std::printf("  %-44s %8.1f MLUPS  %8.3f ms/step  (%d x %d cells, %.1f %% fluid, after %d steps)\n",
+                  c.label, sc.mlups, sc.ms_per_step, sc.nx, sc.ny,
+                  100.0 * double(sc.fluid_cells) / double(std::max<std::uint64_t>(1, sc.cells)), sc.warmup);
       io::Json r = io::Json::object();
       r["case"] = c.label;
       r["scene"] = c.file;
       r["mlups"] = sc.mlups;
       r["ms_per_step"] = sc.ms_per_step;
+      r["warmup_steps"] = sc.warmup;
       r["cells"] = double(sc.cells);
       r["fluid_cells"] = double(sc.fluid_cells);
       io::Json st = io::Json::object();
@@ -218,7 +230,8 @@ int bench_main(const BenchOptions& o) {
       const SceneCost& fl = got["fluid"];
       const double ns_fluid = stage(fl, "lbm.stream_collide") * 1e6 / double(fl.cells);
       io::Json bk = io::Json::object();
-      for (const char* key : {"bed", "paper"}) {
+      // (The paper scene's lbm.stream_collide also holds its fused grain fill: not comparable.)
+      for (const char* key : {"bed"}) {
         if (!got.count(key)) continue;
         const SceneCost& c = got[key];
         if (c.cells != fl.cells) continue;
@@ -246,15 +259,24 @@ int bench_main(const BenchOptions& o) {
                   "%.2fx (target <= 2.0)\n",
                   c.ms_per_step, ref_ms, c.nx, c.ny, c.float_precision ? "float" : "double",
                   c.ms_per_step / ref_ms);
-      // The moving-grain stages against the bulk kernel of the same steps (issue targets).
-      const double bulk = stage(c, "lbm.stream_collide");
-      if (bulk > 0) {
-        const double links = stage(c, "coupling.grain_links") / bulk;
-        const double map = stage(c, "coupling.solid_map") / bulk;
-        std::printf("  paper-scale coupling.grain_links / lbm.stream_collide: %.2fx (target <= 0.35)\n", links);
-        std::printf("  paper-scale coupling.solid_map   / lbm.stream_collide: %.2fx (target <= 0.10)\n", map);
-        j["paper_grain_links_over_bulk"] = links;
+      // The moving-grain stages against the bulk kernel (issue targets). The grain fill runs
+      // fused with the kernel (lbm.stream_collide holds both, plus the pending re-fractioning),
+      // so the fill's share is measured on the paper bed side by side with the kernel alone.
+      const FillSplit fs = measure_fill_split(secs);
+      std::printf("  paper bed side by side (%zu grains, %zu links, %d x %d double, best block): bulk kernel "
+                  "%.3f ms, plain fill %.3f ms, plain fill + kernel %.3f ms, fused sweep %.3f ms\n",
+                  fs.grains, fs.links, fs.nx, fs.ny, fs.kernel_ms, fs.fill_ms, fs.plain_ms, fs.fused_ms);
+      if (fs.kernel_ms > 0) {
+        const double fill = (fs.fused_ms - fs.kernel_ms) / fs.kernel_ms;
+        const double map = stage(c, "coupling.solid_map") / fs.kernel_ms;
+        std::printf("  paper-scale grain fill in the fused sweep / bulk kernel: %.2fx (target <= 0.35; plain fill "
+                    "%.2fx)\n", fill, fs.fill_ms / fs.kernel_ms);
+        std::printf("  paper-scale coupling.solid_map / bulk kernel: %.2fx (target <= 0.10)\n", map);
+        j["paper_grain_fill_over_bulk"] = fill;
+        j["paper_plain_fill_over_bulk"] = fs.fill_ms / fs.kernel_ms;
         j["paper_solid_map_over_bulk"] = map;
+        j["paper_bed_kernel_ms"] = fs.kernel_ms;
+        j["paper_bed_fused_ms"] = fs.fused_ms;
       }
       j["paper_step_over_reference"] = c.ms_per_step / ref_ms;
       j["paper_reference_ms_per_step"] = ref_ms;
