@@ -108,13 +108,13 @@ void fill(lbm::Lattice<T>& lat, const LinkSet& ls, const BodyMotion& m, BodyForc
 }
 
 // Rows per step of the fused sweep: the links of these rows, then the kernel over them (the
-// rows y-1..y+kSweepRows that both read stay in L2: 9 arrays x 1146 cells x 8 B x 6 rows =
-// 0.5 MB on the paper lattice). The links of the next kPrefetchRows rows are prefetched while
-// the kernel runs (without it the fill's scattered loads of the rows above, which the kernel has
-// not read yet, wait on memory and the sweep gained nothing). Paper bed, 1 thread, CPU time of
-// fill + kernel, loaded machine, two runs: 4/8 rows 0.68-0.78x the plain fill + kernel, 4/2
-// 0.81-0.86x, 8/8 0.74-1.0x, 2/4 0.64-0.67x (noisy; docs/benchmarks.md).
-constexpr int kSweepRows = 4, kPrefetchRows = 8;
+// rows y-1..y+kSweepRows that both read stay in L2). The links of the next kPrefetchRows rows
+// are prefetched while the kernel runs (without it the fill's scattered loads of the rows above,
+// which the kernel has not read yet, wait on memory and the sweep gained nothing). Paper bed,
+// 1 thread, CPU time of the sweep, best of 10, loaded machine, two runs (docs/benchmarks.md):
+// 2/4 rows 9.45-9.54 ms (kept), 1/2 9.62-9.64, 4/8 9.67-9.93, 2/8 10.07-10.20, 1/4 10.43-10.53;
+// the kernel alone 4.83, the plain fill + kernel 10.91.
+constexpr int kSweepRows = 2, kPrefetchRows = 4;
 // Sweep band balance: the cost of one link's fill in kernel cells (wall_fill.hpp).
 constexpr double kLinkCost = 1.0;
 
@@ -139,8 +139,11 @@ inline void prefetch_links(T* const* src, const long* off, const std::vector<Gra
 // torque sum came out fused differently: last-bit differences between the paths).
 template <Kind K, class T>
 [[gnu::noinline]] std::size_t fill_links(T* const* src, const long* off, const Grid& g, const std::vector<GrainLink>& links,
-                              const BodyMotion& m, long b, std::size_t k0, int row_end, WenExchange& ex_b) {
+                              const BodyMotion& m, long b, std::size_t k0, int row_end, WenExchange& sums) {
   const double X = m.x[b], Y = m.y[b], U = m.ux[b], V = m.uy[b], W = m.omega[b];
+  // The running sums in a local: through the reference the compiler stored and reloaded all
+  // eight after every link (the stores to src may alias them), a memory round trip on each chain.
+  WenExchange ex_b = sums;
   const GrainLink* L = links.data();
   const std::size_t n = links.size();
   std::size_t k = k0;
@@ -172,6 +175,7 @@ template <Kind K, class T>
     src[kOpp[q]][l.cell + off[q]] = tv;
     ex_b.add(q, fi, double(tv), rx, ry, uwx, uwy, true);
   }
+  sums = ex_b;
   return k;
 }
 
