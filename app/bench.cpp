@@ -11,7 +11,6 @@
 #include <map>
 #include <string>
 
-#include "app/bench_fill.hpp"
 #include "app/commands.hpp"
 #include "app/cost_model.hpp"
 #include "app/run.hpp"
@@ -43,7 +42,7 @@ struct SceneCost {
 // to show (the first steps start from rest; on the paper bed the per-update counts of covers,
 // link rebuilds and re-fractionings reach their settling-phase level, ~100-170 covers and
 // ~300-660 re-fractioned grains per update, within the first 250 updates and stay there up to
-// step 2,500 at least: docs/benchmarks.md).
+// step 2,500 at least, the settling phase: docs/benchmarks.md). --quick keeps 5.
 constexpr int kGrainWarmup = 200;
 
 // Runs a shipped scene's full step plan (no output) for `seconds` after `warmup` steps.
@@ -189,7 +188,8 @@ int bench_main(const BenchOptions& o) {
     for (auto& c : cases) {
       SceneCost sc;
       try {
-        const bool moving = c.file == std::string("erosion_onset.toml") || c.file == std::string("erosion_onset_paper.toml");
+        const bool moving =
+            c.file == std::string("erosion_onset.toml") || c.file == std::string("erosion_onset_paper.toml");
         sc = scene_cost(dir + c.file, c.sets, secs * 2, c.fluid_only, moving && !o.quick ? kGrainWarmup : 5);
       } catch (const std::exception& e) {
         std::printf("  %-44s skipped: %s\n", c.label, e.what());
@@ -230,8 +230,7 @@ int bench_main(const BenchOptions& o) {
       const SceneCost& fl = got["fluid"];
       const double ns_fluid = stage(fl, "lbm.stream_collide") * 1e6 / double(fl.cells);
       io::Json bk = io::Json::object();
-      // (The paper scene's lbm.stream_collide also holds its fused grain fill: not comparable.)
-      for (const char* key : {"bed"}) {
+      for (const char* key : {"bed", "paper"}) {
         if (!got.count(key)) continue;
         const SceneCost& c = got[key];
         if (c.cells != fl.cells) continue;
@@ -259,24 +258,15 @@ int bench_main(const BenchOptions& o) {
                   "%.2fx (target <= 2.0)\n",
                   c.ms_per_step, ref_ms, c.nx, c.ny, c.float_precision ? "float" : "double",
                   c.ms_per_step / ref_ms);
-      // The moving-grain stages against the bulk kernel (issue targets). The grain fill runs
-      // fused with the kernel (lbm.stream_collide holds both, plus the pending re-fractioning),
-      // so the fill's share is measured on the paper bed side by side with the kernel alone.
-      const FillSplit fs = measure_fill_split(secs);
-      std::printf("  paper bed side by side (%zu grains, %zu links, %d x %d double, best block): bulk kernel "
-                  "%.3f ms, plain fill %.3f ms, plain fill + kernel %.3f ms, fused sweep %.3f ms\n",
-                  fs.grains, fs.links, fs.nx, fs.ny, fs.kernel_ms, fs.fill_ms, fs.plain_ms, fs.fused_ms);
-      if (fs.kernel_ms > 0) {
-        const double fill = (fs.fused_ms - fs.kernel_ms) / fs.kernel_ms;
-        const double map = stage(c, "coupling.solid_map") / fs.kernel_ms;
-        std::printf("  paper-scale grain fill in the fused sweep / bulk kernel: %.2fx (target <= 0.35; plain fill "
-                    "%.2fx)\n", fill, fs.fill_ms / fs.kernel_ms);
-        std::printf("  paper-scale coupling.solid_map / bulk kernel: %.2fx (target <= 0.10)\n", map);
-        j["paper_grain_fill_over_bulk"] = fill;
-        j["paper_plain_fill_over_bulk"] = fs.fill_ms / fs.kernel_ms;
+      // The moving-grain stages against the bulk kernel of the same steps (issue targets).
+      const double bulk = stage(c, "lbm.stream_collide");
+      if (bulk > 0) {
+        const double links = stage(c, "coupling.grain_links") / bulk;
+        const double map = stage(c, "coupling.solid_map") / bulk;
+        std::printf("  paper-scale coupling.grain_links / lbm.stream_collide: %.2fx (target <= 0.35)\n", links);
+        std::printf("  paper-scale coupling.solid_map   / lbm.stream_collide: %.2fx (target <= 0.10)\n", map);
+        j["paper_grain_links_over_bulk"] = links;
         j["paper_solid_map_over_bulk"] = map;
-        j["paper_bed_kernel_ms"] = fs.kernel_ms;
-        j["paper_bed_fused_ms"] = fs.fused_ms;
       }
       j["paper_step_over_reference"] = c.ms_per_step / ref_ms;
       j["paper_reference_ms_per_step"] = ref_ms;

@@ -48,8 +48,7 @@ template <class T>
 class CoupledStepper {
  public:
   explicit CoupledStepper(WallScheme scheme)
-      : fill_(pick_wall_fill<T>(scheme)), grain_fill_(pick_grain_fill<T>(scheme)),
-        sweep_(pick_grain_sweep<T>(scheme)) {}
+      : fill_(pick_wall_fill<T>(scheme)), grain_fill_(pick_grain_fill<T>(scheme)) {}
 
   WallFillFn<T> wall_fill() const { return fill_; }
 
@@ -65,16 +64,6 @@ class CoupledStepper {
              BodyForces& forces) const {
     grain_fill_(lat, grains.grid(), grains.grain_links(), grains.n_links(),
                 grains.wall_motion(motion), forces);
-    grains.take_bookkeeping(forces);
-  }
-  // Stages 2 and 3 for grains fused into one sweep (wall_fill.hpp, pick_grain_sweep): the same
-  // fill, momentum exchange and bookkeeping as links() followed by the bulk kernel (same bits),
-  // each grain filled just before the kernel reaches its rows. `kernel_rows` is
-  // lbm::pick_stream_collide_rows(cp); the caller calls Lattice::swap() after it.
-  void links_and_stream(lbm::Lattice<T>& lat, MovingGrains<T>& grains, const BodyMotion& motion,
-                        BodyForces& forces, lbm::StreamCollideRowsFn<T> kernel_rows,
-                        const lbm::CollisionParams& cp) {
-    sweep_(lat, grains, grains.wall_motion(motion), forces, kernel_rows, cp, scratch_);
     grains.take_bookkeeping(forces);
   }
   // Stage 5.
@@ -100,8 +89,6 @@ class CoupledStepper {
  private:
   WallFillFn<T> fill_;
   GrainFillFn<T> grain_fill_;
-  GrainSweepFn<T> sweep_;
-  SweepScratch scratch_;  // the sweep's plan buffers (no allocation once grown)
 };
 
 }  // namespace je::coupling

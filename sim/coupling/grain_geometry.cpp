@@ -92,35 +92,15 @@ void MovingGrains<T>::links_of(std::size_t b, const BodyMotion& m, const std::ui
                               second});
     }
   }
-  // In fluid-row order (stable: within a row, cover order): the fused sweep (wall_fill.hpp)
-  // fills a grain's links row band by row band, in this order, so the sum is the same order
-  // for the plain fill and the sweep.
-  std::stable_sort(out.begin(), out.end(), [](const GrainLink& a, const GrainLink& c) { return a.y < c.y; });
-  rows_of(b);
-}
-
-template <class T>
-void MovingGrains<T>::rows_of(std::size_t b) {
-  const auto& v = grain_links_[b];
-  GrainRows r;  // empty without links
-  if (!v.empty()) r.y0 = r.y1 = v.front().y;
-  for (const GrainLink& l : v) {
-    r.y0 = std::min<int>(r.y0, l.y);
-    r.y1 = std::max<int>(r.y1, l.y);
-  }
-  rows_[b] = r;
 }
 
 // Grain b moved beyond the relink tolerance but not enough to change its cover (nor did any
 // cell near it change): the same links (x_f, q), new wall fractions and Bouzidi branches at the
 // new position. Writes only grain b's links.
-// At the position and radius of the last update that asked for it (link_x_, link_y_, built_r_:
-// a re-fractioned grain kept its cover, so its radius is the cover's); run lazily by the fill
-// (refraction()), so the work is spread over the fill's threads and reads links the fill reads next.
 template <class T>
-void MovingGrains<T>::relink_of(std::size_t b) {
+void MovingGrains<T>::relink_of(std::size_t b, const BodyMotion& m) {
   const Grid& g = grid_;
-  const double X = link_x_[b], Y = link_y_[b], r = built_r_[b];
+  const double X = m.x[b], Y = m.y[b], r = m.r[b];
   const long stride = g.stride();
   for (GrainLink& l : grain_links_[b]) {
     // circle_link_fraction (geometry.hpp) and the grazing fallback to 1 written without
@@ -144,13 +124,14 @@ void MovingGrains<T>::relink_of(std::size_t b) {
     l.cell2 = std::uint32_t(long(l.cell) - o);
     l.q2 = std::uint8_t(lo ? q : lbm::kOpp[q]);
   }
+  link_x_[b] = X;
+  link_y_[b] = Y;
 }
 
 #define JE_MG_INSTANTIATE(T)                                                                  \
   template bool MovingGrains<T>::cover_of(std::size_t, const BodyMotion&, const std::uint8_t*); \
   template void MovingGrains<T>::links_of(std::size_t, const BodyMotion&, const std::uint8_t*); \
-  template void MovingGrains<T>::relink_of(std::size_t);                                        \
-  template void MovingGrains<T>::rows_of(std::size_t);
+  template void MovingGrains<T>::relink_of(std::size_t, const BodyMotion&);
 JE_MG_INSTANTIATE(float)
 JE_MG_INSTANTIATE(double)
 #undef JE_MG_INSTANTIATE

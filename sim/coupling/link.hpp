@@ -45,13 +45,6 @@ struct GrainLink {
   bool second_fluid;    // x_f - c_q is fluid (as Link; kept for links() and the tests)
 };
 
-// Fluid rows (y of x_f, without halo) spanned by one grain's compiled links: the fused sweep
-// (wall_fill.hpp) fills a grain before the kernel computes row y0 and keeps it in the band of
-// the thread that computes rows y0..y1. Empty range (y0 > y1) for a grain without links.
-struct GrainRows {
-  int y0 = 1, y1 = 0;
-};
-
 // Links grouped by body: links of body b are links[body_begin[b], body_begin[b+1]).
 struct LinkSet {
   Grid grid;

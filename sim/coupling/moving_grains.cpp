@@ -102,8 +102,6 @@ void MovingGrains<T>::initialise(lbm::Lattice<T>& lat, const BodyMotion& m) {
   covered_.assign(n, {});
   scratch_.assign(n, {});
   grain_links_.assign(n, {});
-  rows_.assign(n, GrainRows{});
-  refraction_.assign(n, 0);
   clipped_.assign(n, 0);
   warned_.assign(n, 0);
   dirty_.assign(n, 0);
@@ -365,20 +363,17 @@ void MovingGrains<T>::rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool fi
   const long nl = long(full_.size()), nrl = long(nr);
   rebuilt_ = full_.size() + relink_.size();
   const bool par = full_.size() + relink_.size() > opt_.parallel_grains;
-#pragma omp parallel for schedule(dynamic, 8) if (par)
-  for (long k = 0; k < nl; ++k) {
-    const std::uint32_t b = full_[k];
-    links_of(b, m, flags);
-    link_x_[b] = m.x[b];
-    link_y_[b] = m.y[b];
-    refraction_[b] = 0;  // fractions computed at this position
-  }
-  // Re-fractioning left pending (refraction()): position of the new fractions recorded now.
-  for (long k = 0; k < nrl; ++k) {
-    const std::uint32_t b = relink_[k];
-    link_x_[b] = m.x[b];
-    link_y_[b] = m.y[b];
-    refraction_[b] = 1;
+#pragma omp parallel if (par)
+  {
+#pragma omp for schedule(dynamic, 8) nowait
+    for (long k = 0; k < nl; ++k) {
+      const std::uint32_t b = full_[k];
+      links_of(b, m, flags);
+      link_x_[b] = m.x[b];
+      link_y_[b] = m.y[b];
+    }
+#pragma omp for schedule(dynamic, 32)
+    for (long k = 0; k < nrl; ++k) relink_of(relink_[k], m);
   }
   n_links_ = 0;
   for (const auto& v : grain_links_) n_links_ += v.size();
@@ -387,18 +382,7 @@ void MovingGrains<T>::rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool fi
 }
 
 template <class T>
-void MovingGrains<T>::apply_refractions() {
-  pending_list_.clear();
-  for (std::size_t b = 0; b < refraction_.size(); ++b)
-    if (refraction_[b]) pending_list_.push_back(std::uint32_t(b));
-  const long np = long(pending_list_.size());
-#pragma omp parallel for schedule(dynamic, 32) if (pending_list_.size() > opt_.parallel_grains)
-  for (long k = 0; k < np; ++k) refraction(pending_list_[k]);
-}
-
-template <class T>
 const LinkSet& MovingGrains<T>::links() const {
-  const_cast<MovingGrains*>(this)->apply_refractions();  // pending fractions are a cache
   if (!links_stale_) return links_;
   links_.links.clear();
   links_.body_begin.assign(1, 0);
@@ -429,7 +413,6 @@ std::size_t MovingGrains<T>::bytes_allocated() const {
   for (const auto& v : covered_) b += v.capacity() * sizeof(std::uint32_t);
   for (const auto& v : scratch_) b += v.capacity() * sizeof(std::uint32_t);
   for (const auto& v : grain_links_) b += v.capacity() * sizeof(GrainLink);
-  b += rows_.capacity() * sizeof(GrainRows) + refraction_.capacity() + pending_list_.capacity() * sizeof(std::uint32_t);
   b += (covered_.capacity() + scratch_.capacity()) * sizeof(std::vector<std::uint32_t>);
   b += grain_links_.capacity() * sizeof(std::vector<GrainLink>);
   b += clipped_.capacity() + warned_.capacity() + dirty_.capacity() +

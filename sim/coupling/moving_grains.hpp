@@ -95,28 +95,9 @@ class MovingGrains {
   // The links of all grains as one LinkSet (built on request from the per-grain lists, for
   // diagnostics and tests; the step's fill reads grain_links()).
   const LinkSet& links() const;
-  // Per grain, its compiled links (link.hpp, GrainLink), and their total count. Re-fractioning
-  // (new wall fractions of the same links, a grain that moved beyond relink_tolerance) is left
-  // pending by update() and done by refraction(b) just before the grain's links are filled (the
-  // fused sweep, in parallel) or by apply_refractions(); grain_links() applies what is pending.
-  const std::vector<std::vector<GrainLink>>& grain_links() const {
-    const_cast<MovingGrains*>(this)->apply_refractions();  // pending fractions are a cache
-    return grain_links_;
-  }
-  // The links as they are, fractions possibly pending (the fused sweep calls refraction(b)).
-  std::vector<std::vector<GrainLink>>& grain_links_pending() { return grain_links_; }
-  // Grain b's pending re-fractioning, if any (touches only grain b: safe per grain in parallel).
-  void refraction(std::size_t b) {
-    if (refraction_[b]) {
-      relink_of(b);
-      refraction_[b] = 0;
-    }
-  }
-  // All pending re-fractioning (parallel above opt.parallel_grains pending grains).
-  void apply_refractions();
+  // Per grain, its compiled links (link.hpp, GrainLink), and their total count.
+  const std::vector<std::vector<GrainLink>>& grain_links() const { return grain_links_; }
   std::size_t n_links() const { return n_links_; }
-  // Per grain, the fluid rows its links span (link.hpp, GrainRows; for the fused sweep).
-  const std::vector<GrainRows>& grain_rows() const { return rows_; }
   const Grid& grid() const { return grid_; }
   // The motion the links see: positions and radii of `m` (the motion last passed to update()
   // or initialise()), velocities (m + velocities of the cycle before) / 2; see above.
@@ -133,15 +114,11 @@ class MovingGrains {
   // The state a restart needs (sim/io/checkpoint.hpp); links_ is rebuilt on request.
   template <class A>
   void checkpoint(A& a) {
-    apply_refractions();  // the same fractions now as at the next fill: none pending in the state
     a(owner_, covered_, scratch_, grain_links_, clipped_, warned_, dirty_, todo_, relink_, full_, mark_, same_,
       built_x_, built_y_, built_r_, margin_, link_x_, link_y_, released_, prev_x_, prev_y_, last_ux_, last_uy_,
       last_omega_, prev_ux_, prev_uy_, prev_omega_, pending_.fx, pending_.fy, pending_.tz, n_links_, warnings_,
       rebuilt_);
     links_stale_ = true;
-    refraction_.assign(grain_links_.size(), 0);
-    rows_.assign(grain_links_.size(), GrainRows{});
-    for (std::size_t b = 0; b < grain_links_.size(); ++b) rows_of(b);
   }
 
  private:
@@ -149,8 +126,7 @@ class MovingGrains {
   // Per-grain passes (grain_geometry.cpp).
   bool cover_of(std::size_t b, const BodyMotion& m, const std::uint8_t* flags);
   void links_of(std::size_t b, const BodyMotion& m, const std::uint8_t* flags);
-  void relink_of(std::size_t b);
-  void rows_of(std::size_t b);
+  void relink_of(std::size_t b, const BodyMotion& m);
   void rebuild(lbm::Lattice<T>& lat, const BodyMotion& m, bool first);
   void mark_neighbours_dirty(std::uint32_t cell, bool released, const BodyMotion& m);
   void guard(const BodyMotion& m) const;
@@ -162,9 +138,6 @@ class MovingGrains {
   std::vector<std::vector<std::uint32_t>> covered_;    // per grain, sorted cell indices
   std::vector<std::vector<std::uint32_t>> scratch_;    // per grain, new cover
   std::vector<std::vector<GrainLink>> grain_links_;    // per grain
-  std::vector<GrainRows> rows_;                        // per grain, rows of its links
-  std::vector<std::uint8_t> refraction_;               // per grain, 1: fractions pending
-  std::vector<std::uint32_t> pending_list_;            // apply_refractions() scratch
   std::vector<std::uint8_t> clipped_, warned_;
   std::vector<std::uint8_t> dirty_;                    // 1: rebuild links now, 2: cover next step
   std::vector<std::uint32_t> todo_;                    // grains rebuilt this update

@@ -44,13 +44,10 @@
 // slots are disjoint, so any thread count gives identical bits.
 // Cost: one pass over the links, ~5 loads + 1 store of T per link, no allocation. Threads only
 // above 4096 links: an OpenMP region costs more than a few hundred links on a loaded machine.
-#include <cstdint>
 #include <vector>
 
 #include "sim/coupling/body_motion.hpp"
 #include "sim/coupling/link.hpp"
-#include "sim/coupling/moving_grains.hpp"
-#include "sim/lbm/collision.hpp"
 #include "sim/lbm/lattice.hpp"
 
 namespace je::coupling {
@@ -91,46 +88,5 @@ using GrainFillFn = void (*)(lbm::Lattice<T>& lat, const Grid& grid,
 
 template <class T>
 GrainFillFn<T> pick_grain_fill(WallScheme scheme);
-
-// The grain fill fused with the bulk kernel's row sweep (one parallel region): the fill above
-// streams the bed's populations from memory a second time each step (~28 MB on the paper bed,
-// the kernel reads the same rows anyway); here each grain is filled by the thread that computes
-// its rows, just before the kernel reaches the first of them, so the kernel finds what the fill
-// loaded in cache. Valid because a link's ghost slot src_{opp q}(x_f + c_q) is read only by the
-// kernel at x_f (lattice.hpp), and the fill reads only fluid cells, which nothing writes during
-// the sweep. Plan per step (one thread, O(grains + rows)): grains bucketed by the first fluid row
-// of their links (GrainRows, from MovingGrains), rows split into one contiguous band per thread
-// balanced by an estimated cost (nx cells per row + 1 cell per link); a grain whose links reach
-// beyond its band is filled first, in parallel, before a barrier (~1 grain layer per band edge).
-// Then each thread walks its band in row order: the grains starting at row y, then the kernel
-// rows up to the next such row. Each grain is summed by one thread in link order with the same
-// code as the plain fill, and each cell by the same row body as the plain kernel: the ghosts,
-// forces and populations are the plain fill + kernel's bits for any thread count (tested).
-// The caller calls Lattice::swap() after it.
-// The running sums of one body's Wen et al. 2014 momentum exchange (wall_fill.cpp).
-struct ExchangeSums {
-  double fx = 0, fy = 0, tz = 0;
-  double sum_f = 0, sum_w = 0, cwx = 0, cwy = 0, cwt = 0;
-};
-
-struct SweepScratch {
-  std::vector<std::uint32_t> start, order, fill_pos, straddle, cursor;
-  std::vector<ExchangeSums> acc;
-  std::vector<std::vector<std::uint32_t>> active;  // per thread
-  std::vector<std::uint8_t> band;
-  std::vector<double> cost;
-  std::vector<int> bound;
-};
-
-// Pending re-fractioning of a grain's links (MovingGrains::refraction) is done by the thread
-// that fills the grain, just before it (so it runs in parallel and on links about to be read).
-template <class T>
-using GrainSweepFn = void (*)(lbm::Lattice<T>& lat, MovingGrains<T>& grains,
-                              const BodyMotion& motion, BodyForces& out,
-                              lbm::StreamCollideRowsFn<T> kernel_rows, const lbm::CollisionParams& cp,
-                              SweepScratch& scratch);
-
-template <class T>
-GrainSweepFn<T> pick_grain_sweep(WallScheme scheme);
 
 }  // namespace je::coupling

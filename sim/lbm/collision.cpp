@@ -308,33 +308,6 @@ inline void stream_lines(T* dst, const T* src, int n) {
 // Cells per chunk of the streaming-store path: 9 x 256 x 8 B = 18 KiB of buffer (L1).
 constexpr int kChunk = 256;
 
-// One row of the product kernel: the bulk loop, then the fix-up where the row has solids.
-template <class T, Collision M, bool kForce>
-inline void collide_row(const T* const* sr, T* const* dr, const std::uint8_t* fl, int nx, const Consts<T>& k) {
-  collide_span<T, M, kForce>(sr, dr, nx, k);
-  if (row_has_solid(fl, nx)) fix_solids(sr, dr, fl, nx);
-}
-
-// Rows [y0, y1) of the product kernel on the calling thread, no OpenMP inside (collision.hpp,
-// pick_stream_collide_rows): the same row body, so the same bits per cell.
-template <class T, Collision M, bool kForce>
-void stream_collide_rows(Lattice<T>& lat, const CollisionParams& p, int y0, int y1) {
-  const int nx = lat.nx();
-  const std::ptrdiff_t s = lat.stride();
-  const Consts<T> k = make_consts<T, M>(p);
-  const std::uint8_t* flags = lat.flags();
-  for (int y = y0; y < y1; ++y) {
-    const std::size_t row = lat.idx(0, y);
-    const T* sr[kQ];
-    T* dr[kQ];
-    for (int q = 0; q < kQ; ++q) {
-      sr[q] = lat.src(q) + row - (kCx[q] + kCy[q] * s);
-      dr[q] = lat.dst(q) + row;
-    }
-    collide_row<T, M, kForce>(sr, dr, flags + row, nx, k);
-  }
-}
-
 // Row driver. kStream = false (the product kernel): the bulk loop writes dst directly, then the
 // fix-up pass runs in rows that contain solids. kStream = true (measured by the bench, see
 // docs/benchmarks.md): each row is cut at 64-byte line boundaries into chunks of kChunk cells,
@@ -374,7 +347,8 @@ void stream_collide(Lattice<T>& lat, const CollisionParams& p) {
       }
       const std::uint8_t* fl = flags + row;
       if constexpr (!kStream) {
-        collide_row<T, M, kForce>(sr, dr, fl, nx, k);
+        collide_span<T, M, kForce>(sr, dr, nx, k);
+        if (row_has_solid(fl, nx)) fix_solids(sr, dr, fl, nx);
       } else {
         // All 9 dst arrays share one alignment at a given x (their starts differ by multiples of
         // 64 B, lattice.cpp), so one set of chunk boundaries serves them all.
@@ -425,18 +399,6 @@ StreamCollideFn<T> pick(const CollisionParams& p) {
   throw DomainError("lbm", "collision", "unknown collision model");
 }
 
-template <class T>
-StreamCollideRowsFn<T> pick_rows(const CollisionParams& p) {
-  validate(p);
-  const bool f = has_force(p);
-  switch (p.model) {
-    case Collision::Bgk: return f ? &stream_collide_rows<T, Collision::Bgk, true> : &stream_collide_rows<T, Collision::Bgk, false>;
-    case Collision::Trt: return f ? &stream_collide_rows<T, Collision::Trt, true> : &stream_collide_rows<T, Collision::Trt, false>;
-    case Collision::Mrt: return f ? &stream_collide_rows<T, Collision::Mrt, true> : &stream_collide_rows<T, Collision::Mrt, false>;
-  }
-  throw DomainError("lbm", "collision", "unknown collision model");
-}
-
 }  // namespace
 
 // ---- 3. selection, periodic wrap -------------------------------------------------------------
@@ -449,11 +411,6 @@ template <class T>
 StreamCollideFn<T> pick_stream_collide_streaming(const CollisionParams& p) {
   if (!kHaveStreamingStores) return nullptr;
   return pick<T, true>(p);
-}
-
-template <class T>
-StreamCollideRowsFn<T> pick_stream_collide_rows(const CollisionParams& p) {
-  return pick_rows<T>(p);
 }
 
 template <class T>
@@ -488,8 +445,6 @@ template StreamCollideFn<float> pick_stream_collide<float>(const CollisionParams
 template StreamCollideFn<double> pick_stream_collide<double>(const CollisionParams&);
 template StreamCollideFn<float> pick_stream_collide_streaming<float>(const CollisionParams&);
 template StreamCollideFn<double> pick_stream_collide_streaming<double>(const CollisionParams&);
-template StreamCollideRowsFn<float> pick_stream_collide_rows<float>(const CollisionParams&);
-template StreamCollideRowsFn<double> pick_stream_collide_rows<double>(const CollisionParams&);
 template void wrap_periodic<float>(Lattice<float>&, bool, bool);
 template void wrap_periodic<double>(Lattice<double>&, bool, bool);
 template void step_periodic<float>(Lattice<float>&, StreamCollideFn<float>, const CollisionParams&);

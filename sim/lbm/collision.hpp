@@ -64,16 +64,6 @@ StreamCollideFn<T> pick_stream_collide(const CollisionParams& p);
 template <class T>
 StreamCollideFn<T> pick_stream_collide_streaming(const CollisionParams& p);
 
-// The product kernel over rows [y0, y1) only, on the calling thread (no OpenMP inside), for a
-// caller that runs its own row sweep inside its own parallel region (coupling/wall_fill.hpp,
-// the fused grain sweep: each grain's links filled just before the kernel reaches its rows, so
-// the fill finds the populations in cache). Same row body, so the same bits per cell as
-// pick_stream_collide; the caller must cover every row exactly once and call swap().
-template <class T>
-using StreamCollideRowsFn = void (*)(Lattice<T>&, const CollisionParams&, int y0, int y1);
-template <class T>
-StreamCollideRowsFn<T> pick_stream_collide_rows(const CollisionParams& p);
-
 // Periodic wrap (pre-stream): copies the post-collision src values of the opposite edge into
 // the halo for each periodic axis, corners included when both are periodic. O(perimeter).
 // Call BEFORE wall/inlet/outlet links, which overwrite the halo slots they own.

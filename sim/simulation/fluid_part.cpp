@@ -22,8 +22,6 @@ struct FluidPart final : FluidBase {
   lbm::Lattice<T> lat;
   lbm::CollisionParams cp;
   lbm::StreamCollideFn<T> kernel = nullptr;
-  lbm::StreamCollideRowsFn<T> kernel_rows = nullptr;  // with moving grains: the fused sweep
-  dem::Disks* sweep_disks = nullptr;                  // loads written after the fused sweep
   lbm::DomainBoundary<T> boundary;
   bool periodic_x = false, periodic_y = false;
   std::vector<scene::InletSpec> inlets;
@@ -52,7 +50,6 @@ struct FluidPart final : FluidBase {
     cp.force_x = scale.to_lattice_acceleration(s.fluid.body_force.x);
     cp.force_y = scale.to_lattice_acceleration(s.fluid.body_force.y);
     kernel = lbm::pick_stream_collide<T>(cp);  // decide once
-    kernel_rows = lbm::pick_stream_collide_rows<T>(cp);
     hydraulic = s.grains.hydraulic_radius_factor;
 
     auto kind = [](scene::SideKind k) {
@@ -137,19 +134,11 @@ struct FluidPart final : FluidBase {
     }
   }
   void grain_links(dem::Disks& d) override {
-    // The grain fill runs fused with the kernel (coupled_step.hpp, links_and_stream; same
-    // bits): the loads go to the DEM after stream_collide(), before the DEM stages.
-    sweep_disks = &d;
+    grain_forces.zero();
+    stepper->links(lat, *grains, grain_motion, grain_forces);
+    grain_forces.write_si(d.loads(), scale);
   }
   void stream_collide() override {
-    if (sweep_disks) {
-      grain_forces.zero();
-      stepper->links_and_stream(lat, *grains, grain_motion, grain_forces, kernel_rows, cp);
-      lat.swap();
-      grain_forces.write_si(sweep_disks->loads(), scale);
-      sweep_disks = nullptr;
-      return;
-    }
     kernel(lat, cp);
     lat.swap();
   }

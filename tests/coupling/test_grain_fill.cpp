@@ -90,13 +90,10 @@ struct Run {
 // Grains in a box of fluid, released with random velocities under their buoyant weight: every
 // stage of the coupled step (DEM sub-cycles, solid map with covers/releases/refill, links,
 // bookkeeping) with many grains rebuilt per update.
-// fused: the fill and the kernel as one sweep (CoupledStepper::links_and_stream) instead of
-// links() then the kernel; the lattice (480 x 72) is above the kernels' 32k-cell threshold for
-// threads, so the sweep's parallel bands and straddling grains are exercised.
-Run coupled_bed(int threads, bool fused) {
+Run coupled_bed(int threads) {
   omp_set_num_threads(threads);
   constexpr double kDx = 4.6e-4, kDt = 4.6e-5, kRhoF = 847.0, kRhoS = 2230.0, kNu = 5e-5;
-  const int cols = 60, rows = 8, nx = cols * 8, ny = rows * 8 + 8;
+  const int cols = 24, rows = 8, nx = cols * 8, ny = rows * 8 + 8;
   LatticeScale s;
   s.dx = kDx;
   s.dt = kDt;
@@ -132,7 +129,6 @@ Run coupled_bed(int threads, bool fused) {
   p.model = lbm::Collision::Mrt;
   p.tau = 0.5 + 3.0 * kNu * kDt / (kDx * kDx);
   const auto kernel = lbm::pick_stream_collide<double>(p);
-  const auto kernel_rows = lbm::pick_stream_collide_rows<double>(p);
   BodyMotion motion;
   motion.assign(disks.view(), s, 0.8);
   MovingGrainsOptions opt;
@@ -149,19 +145,15 @@ Run coupled_bed(int threads, bool fused) {
   for (int step = 0; step < 60; ++step) {
     domain.apply(lat, {});
     forces.zero();
-    if (fused) {
-      stepper.links_and_stream(lat, grains, motion, forces, kernel_rows, p);
-    } else {
-      stepper.links(lat, grains, motion, forces);
-      kernel(lat, p);
-    }
-    lat.swap();
+    stepper.links(lat, grains, motion, forces);
     forces.write_si(disks.loads(), s);
     for (std::size_t i = 0; i < n; ++i) {
       r.fx.push_back(forces.fx[i]);
       r.fy.push_back(forces.fy[i]);
       r.tz.push_back(forces.tz[i]);
     }
+    kernel(lat, p);
+    lat.swap();
     for (std::size_t i = 0; i < n; ++i) {
       disks.fx_ext[i] += body_fx[i];
       disks.fy_ext[i] += body_fy[i];
@@ -191,9 +183,9 @@ TEST_CASE("compiled grain fill equals the general fill (Bouzidi, simple; double,
 
 TEST_CASE("coupled moving bed: same bits at 1 and 2 threads", "[coupling][bed]") {
   const int saved = omp_get_max_threads();
-  const Run a = coupled_bed(1, false), b = coupled_bed(2, false);
+  const Run a = coupled_bed(1), b = coupled_bed(2);
   omp_set_num_threads(saved);
-  std::printf("moving bed, 480 grains, 60 steps: %zu links, up to %zu grains rebuilt per update\n",
+  std::printf("moving bed, 192 grains, 60 steps: %zu links, up to %zu grains rebuilt per update\n",
               a.links, a.max_rebuilt);
   CHECK(a.links > 4096);        // the fill's parallel path
   CHECK(a.max_rebuilt > 64);    // the solid map's parallel path (opt.parallel_grains)
@@ -207,22 +199,4 @@ TEST_CASE("coupled moving bed: same bits at 1 and 2 threads", "[coupling][bed]")
   double moved = 0;  // the grains did move across cells (covers, releases, refills)
   for (std::size_t i = 0; i < a.x.size(); ++i) moved = std::max(moved, std::abs(a.x[i] - a.x0[i]));
   CHECK(moved > 0.3 * 4.6e-4);  // m: 0.3 cells
-}
-
-// The fused sweep (wall_fill.hpp, pick_grain_sweep) must reproduce the plain fill followed by
-// the plain kernel bit for bit: same per-grain sums, same row body; at 1 and 2 threads (the
-// straddling grains and the per-thread bands are only taken with 2).
-TEST_CASE("fused grain sweep: same bits as fill then kernel, 1 and 2 threads", "[coupling][bed]") {
-  const int saved = omp_get_max_threads();
-  const Run plain = coupled_bed(1, false), one = coupled_bed(1, true), two = coupled_bed(2, true);
-  omp_set_num_threads(saved);
-  for (const Run* r : {&one, &two}) {
-    CHECK(r->x == plain.x);
-    CHECK(r->y == plain.y);
-    CHECK(r->omega == plain.omega);
-    CHECK(r->fx == plain.fx);
-    CHECK(r->fy == plain.fy);
-    CHECK(r->tz == plain.tz);
-    CHECK(r->f == plain.f);
-  }
 }
