@@ -267,27 +267,11 @@ int run_main(const RunOptions& o) {
     sim->check_health();
   } catch (const InstabilityError& e) {
     status = "unstable";
-    diagnosis = e.what();
     code = kUnstable;
-    // A fluid that has blown up throws the grains apart: the DEM (or the coupling guard) may be
-    // the first to notice. Ask the fluid guard before blaming the part that reported it.
-    if (diagnosis.rfind("at t = ", 0) != 0 || diagnosis.find("LBM:") == std::string::npos) {
-      std::string fluid = sim->fluid_health();
-      if (!fluid.empty()) diagnosis = fluid + " [reported first as a symptom by the grains: " + diagnosis + "]";
-    }
-    failed_part = diagnosis.find("LBM:") != std::string::npos ? "fluid" : "grains";
-    if (spec.has(scene::Effect::Coupling) && spec.grains.density < spec.fluid.density) {
-      // A body lighter than the fluid it displaces, coupled explicitly (the fluid force of one
-      // step moves the grain in the next), is the added-mass instability of Ladd & Verberg (2001,
-      // J. Stat. Phys. 104); raising the lattice speed does not cure it.
-      char b[400];
-      std::snprintf(b, sizeof b,
-                    " [Likely cause in this scene: grains.density = %.4g kg/m^3 is below fluid.density = %.4g kg/m^3. "
-                    "A grain lighter than the fluid can make this explicit coupling unstable (it drags the fluid "
-                    "with it); raising lattice_speed is not the cure; use grains.density >= fluid.density.]",
-                    spec.grains.density, spec.fluid.density);
-      diagnosis += b;
-    }
+    // which part failed, fluid or grains (the fluid asked first; light grains named): diagnosis.cpp
+    const auto d = sim->diagnose(e.what());
+    failed_part = d.failed_part;
+    diagnosis = d.text;
     std::fprintf(stderr, "\nerror: numerical instability (%s): %s\n", failed_part.c_str(), diagnosis.c_str());
     if (have_last_good) {
       auto last_good = io::Snapshot::read(out + "/snapshots/last_good.jesnap");

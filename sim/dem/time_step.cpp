@@ -42,4 +42,17 @@ double product_dt(double contact_time, const ContactParams& p, double m_star, do
   return std::min(contact_time / steps_per_contact, 0.5 * damped_stability_bound(p, m_star));
 }
 
+double peak_impact_overlap(const ContactParams& p, double m_eff, double v) {
+  const double scale = std::abs(v) * std::sqrt(m_eff / p.kn);  // v / w0
+  const double z = p.damping_ratio;
+  if (z <= 0) return scale;
+  if (std::abs(z - 1) < 1e-9) return scale * std::exp(-1.0);
+  if (z < 1) {
+    const double q = std::sqrt(1 - z * z);
+    return scale * std::exp(-z / q * std::atan(q / z));
+  }
+  const double q = std::sqrt(z * z - 1);
+  return scale * std::exp(-z / q * std::atanh(q / z));
+}
+
 }  // namespace je::dem

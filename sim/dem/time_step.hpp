@@ -38,4 +38,13 @@ int subcycles(double dt_lbm, double dt_dem_max, int cap);
 double damped_stability_bound(const ContactParams& p, double m_star);
 double product_dt(double contact_time, const ContactParams& p, double m_star, double steps_per_contact);
 
+// Largest overlap (m) of a head-on impact at normal speed v (m/s) on the Kelvin-Voigt contact of
+// effective mass m_eff (a grain's own mass against a wall; m1 m2 / (m1 + m2) for a pair), from
+// delta(0) = 0, delta'(0) = v: delta(t) = (v / w) e^(-zeta w0 t) sin(w t), w = w0 sqrt(1 - zeta^2),
+// peaks at (v / w0) exp(-zeta / sqrt(1 - zeta^2) atan(sqrt(1 - zeta^2) / zeta)); for zeta > 1 the
+// same with atan -> atanh and sqrt(zeta^2 - 1), (v / w0) / e at zeta = 1. The clamp at F_n >= 0
+// acts only after the peak (the damping force is repulsive while the grains approach). Undamped
+// (zeta = 0) it is v sqrt(m_eff / kn). Gravity and fluid drag during the approach are not in it.
+double peak_impact_overlap(const ContactParams& p, double m_eff, double v);
+
 }  // namespace je::dem

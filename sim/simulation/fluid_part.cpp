@@ -38,17 +38,7 @@ struct FluidPart final : FluidBase {
   FluidPart(const scene::SceneSpec& s, const units::Preflight& p, const DiskSet& fixed,
             const dem::Disks* moving)
       : lat(p.nx, p.ny), scale(p.scale) {
-    cp.model = s.fluid.collision == scene::Collision::Bgk   ? lbm::Collision::Bgk
-               : s.fluid.collision == scene::Collision::Trt ? lbm::Collision::Trt
-                                                            : lbm::Collision::Mrt;
-    cp.tau = p.tau;
-    cp.trt_lambda = s.fluid.trt_magic;
-    cp.s_e = s.fluid.s_e;
-    cp.s_eps = s.fluid.s_eps;
-    cp.s_q = s.fluid.s_q;
-    cp.magic_sq = s.fluid.mrt_magic_sq;
-    cp.force_x = scale.to_lattice_acceleration(s.fluid.body_force.x);
-    cp.force_y = scale.to_lattice_acceleration(s.fluid.body_force.y);
+    cp = units::collision_params(s, p);
     kernel = lbm::pick_stream_collide<T>(cp);  // decide once
     hydraulic = s.grains.hydraulic_radius_factor;
 

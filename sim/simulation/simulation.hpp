@@ -81,6 +81,15 @@ class Simulation {
   // The fluid guard alone: "" when the lattice is healthy, else the diagnosis (time, cell, cause).
   // app asks it when another part (the DEM) reports an instability, to name the part that failed.
   std::string fluid_health() const;
+  // What failed, from the message of an InstabilityError the run caught (diagnosis.cpp):
+  // failed_part "fluid" or "grains", and the diagnosis to print and record. A fluid that has blown
+  // up throws the grains apart, so the fluid guard is asked before the reporting part is blamed;
+  // with coupled grains lighter than the fluid, a failure at or next to such grains is theirs
+  // (the added-mass instability), named with their ids, the density ratio and the fix.
+  struct Diagnosis {
+    std::string failed_part, text;
+  };
+  Diagnosis diagnose(const std::string& reported) const;
 
   // Observers (called by app at output cadence).
   const FluidFields& compute_fields();  // derived fields on request only

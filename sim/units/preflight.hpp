@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "sim/core/scale.hpp"
+#include "sim/lbm/collision.hpp"
 #include "sim/scene/spec.hpp"
 
 namespace je::units {
@@ -43,10 +44,16 @@ inline constexpr double kMinCellsPerHydraulicDiameter = 1.4142135623730951;
 // Below this many cells per hydraulic diameter the under-resolution is a warning; from it up to
 // 10 cells a note (the 4-cell target the refusal's fix names; the shipped scenes use 4.2 and 8.35).
 inline constexpr double kWarnCellsPerHydraulicDiameter = 4;
-// A coupled grain whose hydraulic disk leaves less fluid than this many cells across to the
-// domain's sides in both directions is refused (preflight.cpp: measured unstable at 1.8 cells,
-// stable at 2.8; the limit sits between).
-inline constexpr double kMinCageClearanceCells = 2.5;
+// A coupled [[grain]] is caged when the fluid the lattice sees along both its row and its column
+// (the line's length minus the hydraulic chords of every [[grain]] on it, itself included) is
+// less than this many cells: measured unstable at 1.8 (one grain) and 2.6 (four grains caging
+// each other), stable at 2.8, 4.4 and 4.6 (preflight.cpp check_cages); 1.2 x the largest failed.
+inline constexpr double kMinCageClearanceCells = 3.2;
+
+// A coupled grain lighter than the fluid is refused where rho_s / rho_f < kLightGrainC / R_h, R_h
+// the smallest hydraulic radius in cells (the added-mass instability of the explicit coupling;
+// measured unstable up to C = 0.37, stable from 0.43; preflight.cpp check_light_grains).
+inline constexpr double kLightGrainC = 0.45;
 
 struct MemoryEstimate {  // bytes, estimated from the scene before anything is allocated
   double lattice = 0, fields = 0, coupling = 0, dem = 0;
@@ -91,6 +98,12 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii);
 inline Preflight preflight(const scene::SceneSpec& s) { return preflight(s, grain_range(s)); }
 
 std::string format_table(const Preflight& p);
+
+// The collision parameters of the scene's fluid (model, tau, TRT Lambda, MRT rates, Guo body
+// force in lattice units), made in this one place: the fluid solver runs them, and preflight
+// validates them with the solver's own check (lbm::pick_stream_collide), so that `check` and
+// `run` refuse the same rates (e.g. fluid.s_e = 2) with the same message.
+lbm::CollisionParams collision_params(const scene::SceneSpec& s, const Preflight& p);
 
 // Errors measured by the accuracy ladders (`jeterosion tradeoff`, docs/tradeoff.md) at one
 // resolution, in cells per mean grain diameter, each against the ladder's finest level (%): the

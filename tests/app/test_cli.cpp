@@ -323,7 +323,11 @@ TEST_CASE("an instability while the scene is built gives a run folder and summar
          "[grains]\nsettle_time = 0.01\n";
   }
   std::string out = tmpdir("launch_run"), err;
+  // preflight refuses this impact (grain[0].velocity); lifted here to reach the settling phase
+  CHECK(run("run " + scene + " --out " + out + " --quiet", &err) == 2);
+  ::setenv("JETEROSION_STABILITY_MAP", "1", 1);
   CHECK(run("run " + scene + " --out " + out + " --quiet", &err) == 3);
+  ::unsetenv("JETEROSION_STABILITY_MAP");
   CHECK(err.find("during grain settling") != std::string::npos);
   const std::string summary = slurp(out + "/summary.json");
   CHECK(summary.find("\"phase\": \"grain settling (grains.settle_time)\"") != std::string::npos);
@@ -348,9 +352,12 @@ std::string box_scene(const std::string& name) {
 TEST_CASE("the coupling guard reports a grain's speed in m/s at the run's dx and dt", "[integration]") {
   // issue 12 case 11: the message said "(0.5 m/s at dx = 1 m, dt = 1 s)"
   std::string scene = box_scene("guard_si"), err;
+  // preflight refuses a grain faster than max_cell_fraction / 1.4; lifted here to reach the guard
+  ::setenv("JETEROSION_STABILITY_MAP", "1", 1);
   CHECK(run("run " + scene + " --out " + tmpdir("guard_si_run") +
                 " --quiet --set 'grain.velocity=[1.2,0.0]' --set coupling.max_cell_fraction=0.1",
             &err) == 3);
+  ::unsetenv("JETEROSION_STABILITY_MAP");
   CHECK(err.find("(1 m/s at dx = 0.0002 m, dt = 2e-05 s)") != std::string::npos);
   CHECK(err.find("numerical instability (grains)") != std::string::npos);
   // a [[grain]] at 5 m/s is in the preflight Mach check: refused before anything runs
@@ -379,16 +386,21 @@ TEST_CASE("check's memory estimate is within 25 % of what a run allocates", "[in
 
 TEST_CASE("a light grain's blow-up is not blamed on the lattice velocity alone", "[integration]") {
   // issue 12 case 12: erosion_onset with grains.density = 100 kg/m^3 (fluid 847) goes unstable
-  // within a few ms; the diagnosis names the density ratio, and check warns up front
+  // within a few ms. Now refused up front (below the added-mass limit, 183 kg/m^3 here); with
+  // the refusal lifted the diagnosis names the grains and the density ratio
   std::string err;
-  CHECK(run("check " + kScenes + "erosion_onset.toml --set grains.density=100", &err) == 0);
-  CHECK(err.find("lighter than the fluid") != std::string::npos);
+  CHECK(run("check " + kScenes + "erosion_onset.toml --set grains.density=100", &err) == 2);
+  CHECK(err.find("grains.density to at least 183 kg/m^3") != std::string::npos);
   // a 3 x 3 cm version of the scene (a second of wall time): unstable within 0.004 s
+  ::setenv("JETEROSION_STABILITY_MAP", "1", 1);
   CHECK(run("run " + kScenes + "erosion_onset.toml --out " + tmpdir("light") +
                 " --quiet --set grains.density=100 --set scene.duration=0.02 --set 'domain.size=[0.03,0.03]' "
                 "--set grains.bed_height=0.008 --set inlet.center=0.015 --set analysis.jet_height=0.02",
             &err) == 3);
-  CHECK(err.find("Likely cause in this scene: grains.density = 100 kg/m^3 is below fluid.density") != std::string::npos);
+  ::unsetenv("JETEROSION_STABILITY_MAP");
+  INFO(err);
+  CHECK(err.find("numerical instability (grains)") != std::string::npos);
+  CHECK(err.find("grains.density / fluid.density = 0.118") != std::string::npos);
 }
 
 TEST_CASE("a jet accepted just under the Mach limit runs to the end without the guard stopping it", "[integration]") {

@@ -36,6 +36,25 @@ double grain_speed(sim::Simulation& s) {
   return NAN;
 }
 
+// Runs `s` to its end, measuring `q` (a speed or an energy of the grains) at the start, every
+// 500 steps and at the end; checks the still box's reference: finite, the end below a tenth of
+// the start and never above 1.5 times it.
+template <class Q>
+void check_loses_its_kick(sim::Simulation& s, Q q, double expected_start) {
+  const double q0 = q(s);
+  REQUIRE(q0 == Approx(expected_start).epsilon(1e-3));
+  double qmax = 0;
+  while (!s.finished()) {
+    s.step();
+    if (s.steps() % 500 == 0) qmax = std::max(qmax, q(s));
+  }
+  const double q1 = q(s);
+  INFO(q0 << " -> " << q1 << ", largest sampled " << qmax);
+  REQUIRE(std::isfinite(q1));
+  CHECK(q1 < 0.1 * q0);
+  CHECK(qmax < 1.5 * q0);
+}
+
 }  // namespace
 
 TEST_CASE("a grain caged in a closed 5 x 5-cell box is refused, naming domain.size and the size to use",
@@ -49,26 +68,76 @@ TEST_CASE("a grain caged in a closed 5 x 5-cell box is refused, naming domain.si
     INFO(m);
     CHECK(m.find("domain.size") != std::string::npos);
     CHECK(m.find("[[grain]] 0") != std::string::npos);
-    CHECK(m.find("at least 0.00263 m") != std::string::npos);  // 3.2 + 2.5 cells = 5.7 dx, rounded up
+    CHECK(m.find("at least 0.00295 m") != std::string::npos);  // 3.2 + 3.2 cells = 6.4 dx, rounded up
   }
 }
 
-TEST_CASE("the nearest accepted box (6 x 6 cells) loses the grain's energy", "[validation]") {
+TEST_CASE("the nearest accepted box (7 x 7 cells) loses the grain's energy", "[validation]") {
   // Reference: still fluid in a closed box has no energy source, so the kicked grain can only
   // slow down (viscous dissipation). Before the refusal the 5 x 5-cell box grew the speed from
-  // 1 mm/s to the guard's limit within 0.12 s; measured in the 6 x 6 box: decays to < 1e-6 m/s.
+  // 1 mm/s to the guard's limit within 0.12 s; measured in the 6 x 6 box (2.8 cells of fluid
+  // across, now refused by the margin of the multi-grain limit 3.2): decays to < 1e-6 m/s.
   // Pass: finite, and the speed after 0.3 s (6,500 LBM steps) below a tenth of the kick.
-  sim::Simulation s(scene::parse_scene_text(box_scene(6 * 4.6e-4), "box6.toml"));
-  const double v0 = grain_speed(s);
-  REQUIRE(v0 == Approx(std::sqrt(2.0) * 1e-3).epsilon(1e-3));
-  double vmax = 0;
-  while (!s.finished()) {
-    s.step();
-    if (s.steps() % 500 == 0) vmax = std::max(vmax, grain_speed(s));
+  sim::Simulation s(scene::parse_scene_text(box_scene(7 * 4.6e-4), "box7.toml"));
+  check_loses_its_kick(s, grain_speed, std::sqrt(2.0) * 1e-3);  // m/s
+}
+
+namespace {
+
+// Grains caging each other (docs/stability.md): 2 x 2 grains of R = 2 dx in a closed square box
+// of `side` cells, the centres `pitch` cells apart and `margin` cells from the walls; grain 0
+// kicked at 1 mm/s. Small offsets break the symmetry.
+std::string cage_scene(double pitch, double margin) {
+  const double dx = 4.6e-4, side = pitch + 2 * margin;
+  std::string s = "[scene]\nname = \"cage\"\neffects = [\"fluid\", \"grains\", \"coupling\"]\nduration = 0.3\n"
+                  "[domain]\nsize = [" + std::to_string(side * dx) + ", " + std::to_string(side * dx) + "]\ndx = 4.6e-4\n"
+                  "[fluid]\ndensity = 847.0\nviscosity = 5e-5\ncollision = \"mrt\"\nlattice_speed = 10.0\n"
+                  "[boundary]\nleft = \"wall\"\nright = \"wall\"\nbottom = \"wall\"\ntop = \"wall\"\n"
+                  "[grains]\ndensity = 2230.0\nkn = 1.1e5\nks = 1.1e5\nrestitution = 0.5\nfriction = 0.3\n";
+  int k = 0;
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j, ++k) {
+      const double x = (margin + i * pitch + 0.05 * (k % 3)) * dx, y = (margin + j * pitch + 0.03 * (k % 2)) * dx;
+      s += "[[grain]]\ncenter = [" + std::to_string(x) + ", " + std::to_string(y) + "]\nradius = 9.2e-4\n";
+      if (k == 0) s += "velocity = [0.001, 0.001]\n";
+    }
+  return s;
+}
+
+double kinetic_energy(sim::Simulation& s) {
+  s.compute_fields();
+  const FrameView v = s.view();
+  double ke = 0;
+  for (const DiskDraw& d : v.disks)
+    if (d.kind == DiskKind::Grain) ke += double(d.vx) * d.vx + double(d.vy) * d.vy;
+  return ke;  // sum of v^2 (equal masses): enough to compare with the kick
+}
+
+}  // namespace
+
+TEST_CASE("grains caging each other in a closed box are refused, naming the grains and domain.size", "[unit]") {
+  // 1.3 cells of fluid between the hydraulic disks and 0.7 to the walls: 2.6 - 2.7 cells across
+  // each row and column. Measured before the refusal: from a kick of 1.4e-9 J/m to 4e-3 J/m in
+  // 0.065 s (from round-off without a kick), until the grains jam in contact.
+  const auto s = scene::parse_scene_text(cage_scene(4.5, 2.3), "cage.toml");
+  try {
+    units::preflight(s);
+    FAIL("expected a refusal");
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    INFO(m);
+    CHECK(e.key == "domain.size");
+    CHECK(m.find("[[grain]] 0") != std::string::npos);
+    CHECK(m.find("caged by the domain's sides and [[grain]] 1, 2") != std::string::npos);
+    CHECK(m.find("space the grains further apart") != std::string::npos);
   }
-  const double v1 = grain_speed(s);
-  INFO("speed " << v0 << " -> " << v1 << " m/s, largest sampled " << vmax);
-  REQUIRE(std::isfinite(v1));
-  CHECK(v1 < 0.1 * v0);
-  CHECK(vmax < 1.5 * v0);
+}
+
+TEST_CASE("four grains 2 cells apart in an 11-cell box (4.6 cells across) are accepted and lose the kick",
+          "[validation]") {
+  // Reference: still fluid in a closed box has no energy source. Measured: the kick decays by
+  // more than 1e9 in 1 s. Pass: finite, the sum of v^2 after 0.3 s below a tenth of the kick's
+  // and never above 1.5 times it.
+  sim::Simulation s(scene::parse_scene_text(cage_scene(5.2, 2.9), "cage_ok.toml"));
+  check_loses_its_kick(s, kinetic_energy, 2e-6);  // sum of v^2, m^2/s^2
 }

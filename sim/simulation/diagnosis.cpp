@@ -1,0 +1,88 @@
+// [SECTION] Instability diagnosis: which part failed (fluid or grains), and why.
+// Called once, after a guard has thrown (app/run.cpp); costs one fluid guard scan (about one LBM
+// step without writes) and one pass over the grains.
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "sim/lbm/guard.hpp"
+#include "sim/simulation/fluid_part.hpp"
+#include "sim/simulation/simulation.hpp"
+#include "sim/simulation/simulation_impl.hpp"
+
+namespace je::sim {
+
+namespace {
+
+bool is_fluid_report(const std::string& m) { return m.find("LBM:") != std::string::npos; }
+
+// "grain 28 moved ..." (coupling guard) or "grain 3 has a non-finite ..." (check_health): the id
+// the report names, -1 if none
+long reported_grain(const std::string& m) {
+  const std::string tag = "grain ";
+  for (std::size_t at = m.find(tag); at != std::string::npos; at = m.find(tag, at + 1)) {
+    if (at > 0 && m[at - 1] != ' ' && m[at - 1] != ':') continue;  // "[[grain]]", "grains"
+    char* end = nullptr;
+    const long id = std::strtol(m.c_str() + at + tag.size(), &end, 10);
+    if (end != m.c_str() + at + tag.size()) return id;
+  }
+  return -1;
+}
+
+}  // namespace
+
+Simulation::Diagnosis Simulation::diagnose(const std::string& reported) const {
+  auto& I = *impl_;
+  Diagnosis d{"", reported};
+  if (!is_fluid_report(reported))
+    if (std::string fluid = fluid_health(); !fluid.empty())
+      d.text = fluid + " [reported first as a symptom by the grains: " + reported + "]";
+  d.failed_part = is_fluid_report(d.text) ? "fluid" : "grains";
+  if (!spec_.has(scene::Effect::Coupling) || !I.disks || !(spec_.grains.density < spec_.fluid.density)) return d;
+
+  // Light coupled grains (preflight accepted them above its measured limit, preflight.cpp
+  // check_light_grains): the added-mass instability starts at the grain, so the fluid fails at
+  // or next to it. Implicated: the grain a guard names, and every grain whose surface lies within
+  // one diameter of the cell where the fluid guard found the worst state.
+  const dem::Disks& g = *I.disks;
+  std::vector<std::size_t> ids;
+  const long named = reported_grain(d.text);
+  if (named >= 0 && std::size_t(named) < g.size()) ids.push_back(std::size_t(named));
+  if (I.fluid) {
+    const lbm::GuardReport r = I.fluid->guard();
+    if (!r.ok && r.x >= 0) {
+      const double cx = (r.x + 0.5) * spec_.dx, cy = (r.y + 0.5) * spec_.dx;
+      for (std::size_t i = 0; i < g.size(); ++i) {
+        const double gap = std::hypot(g.x[i] - cx, g.y[i] - cy) - g.r[i];
+        if (gap <= 2 * g.r[i] && (ids.empty() || ids.front() != i)) ids.push_back(i);
+      }
+    }
+  }
+  const double ratio = spec_.grains.density / spec_.fluid.density;
+  char b[700];
+  if (ids.empty()) {
+    std::snprintf(b, sizeof b,
+                  " [The grains are lighter than the fluid (grains.density / fluid.density = %.3g), but none is at "
+                  "the failed cell: the fluid is the likely cause.]",
+                  ratio);
+    d.text += b;
+    return d;
+  }
+  std::string list;
+  for (std::size_t k = 0; k < ids.size() && k < 8; ++k) list += (k ? ", " : "") + std::to_string(ids[k]);
+  if (ids.size() > 8) list += " and " + std::to_string(ids.size() - 8) + " more";
+  const double rh_cells = g.r[ids.front()] * spec_.grains.hydraulic_radius_factor / spec_.dx;
+  std::snprintf(b, sizeof b,
+                "grain%s %s (lighter than the fluid: grains.density / fluid.density = %.3g, hydraulic radius %.3g "
+                "cells): added-mass instability of the explicit grain-fluid coupling (the fluid force of one LBM "
+                "step, reacting to the grain's last velocity, moves it in the next; a grain lighter than the fluid "
+                "it carries along overshoots, and the error grows each step). Fix: raise grains.density towards "
+                "fluid.density = %.4g kg/m^3, or refine domain.dx (more cells per grain). What the guards saw: ",
+                ids.size() > 1 ? "s" : "", list.c_str(), ratio, rh_cells, spec_.fluid.density);
+  d.failed_part = "grains";
+  d.text = b + d.text;
+  return d;
+}
+
+}  // namespace je::sim
