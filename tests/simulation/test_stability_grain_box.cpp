@@ -36,6 +36,17 @@ double grain_speed(sim::Simulation& s) {
   return NAN;
 }
 
+// preflight's refusal of the scene `text` ("" if accepted) and its key
+std::string refusal_of(const std::string& text, std::string* key) {
+  try {
+    units::preflight(scene::parse_scene_text(text, "box.toml"));
+  } catch (const InputError& e) {
+    *key = e.key;
+    return e.what();
+  }
+  return "";
+}
+
 // Runs `s` to its end, measuring `q` (a speed or an energy of the grains) at the start, every
 // 500 steps and at the end; checks the still box's reference: finite, the end below a tenth of
 // the start and never above 1.5 times it.
@@ -59,17 +70,12 @@ void check_loses_its_kick(sim::Simulation& s, Q q, double expected_start) {
 
 TEST_CASE("a grain caged in a closed 5 x 5-cell box is refused, naming domain.size and the size to use",
           "[unit]") {
-  const auto s = scene::parse_scene_text(box_scene(5 * 4.6e-4), "box.toml");
-  try {
-    units::preflight(s);
-    FAIL("expected a refusal");
-  } catch (const InputError& e) {
-    const std::string m = e.what();
-    INFO(m);
-    CHECK(m.find("domain.size") != std::string::npos);
-    CHECK(m.find("[[grain]] 0") != std::string::npos);
-    CHECK(m.find("at least 0.00295 m") != std::string::npos);  // 3.2 + 3.2 cells = 6.4 dx, rounded up
-  }
+  std::string key;
+  const std::string m = refusal_of(box_scene(5 * 4.6e-4), &key);
+  INFO(m);
+  CHECK(key == "domain.size");
+  CHECK(m.find("[[grain]] 0") != std::string::npos);
+  CHECK(m.find("at least 0.00295 m") != std::string::npos);  // 3.2 + 3.2 cells = 6.4 dx, rounded up
 }
 
 TEST_CASE("the nearest accepted box (7 x 7 cells) loses the grain's energy", "[validation]") {
@@ -119,18 +125,13 @@ TEST_CASE("grains caging each other in a closed box are refused, naming the grai
   // 1.3 cells of fluid between the hydraulic disks and 0.7 to the walls: 2.6 - 2.7 cells across
   // each row and column. Measured before the refusal: from a kick of 1.4e-9 J/m to 4e-3 J/m in
   // 0.065 s (from round-off without a kick), until the grains jam in contact.
-  const auto s = scene::parse_scene_text(cage_scene(4.5, 2.3), "cage.toml");
-  try {
-    units::preflight(s);
-    FAIL("expected a refusal");
-  } catch (const InputError& e) {
-    const std::string m = e.what();
-    INFO(m);
-    CHECK(e.key == "domain.size");
-    CHECK(m.find("[[grain]] 0") != std::string::npos);
-    CHECK(m.find("caged by the domain's sides and [[grain]] 1, 2") != std::string::npos);
-    CHECK(m.find("space the grains further apart") != std::string::npos);
-  }
+  std::string key;
+  const std::string m = refusal_of(cage_scene(4.5, 2.3), &key);
+  INFO(m);
+  CHECK(key == "domain.size");
+  CHECK(m.find("[[grain]] 0") != std::string::npos);
+  CHECK(m.find("caged by the domain's sides and [[grain]] 1, 2") != std::string::npos);
+  CHECK(m.find("space the grains further apart") != std::string::npos);
 }
 
 TEST_CASE("four grains 2 cells apart in an 11-cell box (4.6 cells across) are accepted and lose the kick",
