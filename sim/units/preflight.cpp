@@ -355,7 +355,7 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
     if (fluid && s.has(Effect::Coupling)) detail::check_cages(s);
     if (fluid && s.has(Effect::Coupling)) detail::check_light_grains(s, radii, p);
     if (fluid && s.has(Effect::Coupling)) detail::check_fast_coupled_grains(s, p);
-    if (!s.has(Effect::Coupling)) detail::check_grain_impacts(s, radii, law);
+    detail::check_grain_impacts(s, radii, law);
     const double omega0 = std::sqrt(ct.kn / m_star);
     p.dem_contact_time = std::numbers::pi / (omega0 * std::sqrt(1 - zeta * zeta));
     p.dem_stability_dt = dem::damped_stability_bound(law, m_star);  // damped oscillator, explicit

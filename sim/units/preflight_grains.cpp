@@ -143,9 +143,13 @@ void check_fast_coupled_grains(const scene::SceneSpec& s, const Preflight& p) {
 // 0.18, 0.36), 3 m/s -> the guard (predicted 0.54). Refused from 1/1.2 of the guard's limit.
 // Impacts: against a wall (m_eff = m; any non-periodic side), against another [[grain]] at the
 // relative speed |v_i - v_j| (m_eff = m_i m_j / (m_i + m_j)), against a grain of a bed at rest
-// (the bed's smallest grain). Only where nothing else slows the grain: a coupled grain is
-// braked by the fluid and the film it squeezes (measured: 5 m/s from 0.6 mm above a wall, at
-// lattice_speed 50, reached 0.085 R, the bound 1.26 R), and is bounded by the Mach limit.
+// (the bed's smallest grain). The bound is free flight: a coupled grain is also braked by the
+// fluid and the film it squeezes, by a factor that falls with speed (measured 0.6 mm above a
+// wall, viscosity 1e-4 m^2/s, lattice_speed 60: 8 m/s with kn 1.1e5 reached 0.185 R against the
+// bound's 1.5 R, but with kn 1.1e4 the DEM guard; 5 m/s at lattice_speed 50 0.085 R against
+// 0.94 R), so no lower bound on the braking is known and coupled grains are held to free flight
+// too (conservative: the first case above is refused). Gravity acts on a coupled grain with its
+// buoyancy, g (1 - rho_f / rho_s) (upwards for a grain lighter than the fluid).
 // With gravity the impact speed includes what a fall to the sides adds (an energy bound).
 void check_grain_impacts(const scene::SceneSpec& s, const GrainRange& radii, const dem::ContactParams& law) {
   const double guard = dem::DemConfig{}.max_overlap_ratio, lim = guard / 1.2;
@@ -154,7 +158,9 @@ void check_grain_impacts(const scene::SceneSpec& s, const GrainRange& radii, con
   const auto& L = s.grains.list;
   const double rho = s.grains.density, pi = std::numbers::pi;
   const bool bed = s.grains.mean_diameter > 0 || !s.grains.bed_file.empty();
-  const Vec2 g = s.has(Effect::Gravity) ? s.gravity : Vec2{0, 0};
+  const bool coupled = s.has(Effect::Coupling) && s.has(Effect::Fluid);
+  const double buoyancy = coupled ? 1 - s.fluid.density / s.grains.density : 1.0;
+  const Vec2 g = s.has(Effect::Gravity) ? Vec2{s.gravity.x * buoyancy, s.gravity.y * buoyancy} : Vec2{0, 0};
   for (std::size_t i = 0; i < L.size(); ++i) {
     const double ri = L[i].radius, mi = rho * pi * ri * ri;
     // with gravity, the speed a fall to the sides can add: |v|^2 + 2 (|g_x| dx + |g_y| dy), d the
@@ -190,6 +196,7 @@ void check_grain_impacts(const scene::SceneSpec& s, const GrainRange& radii, con
       throw InputError(s.file, "grain[" + std::to_string(i) + "].velocity",
                        "[[grain]] " + std::to_string(i) + " hitting " + with + " at " + fmt(v_worst, 3) +
                            " m/s" + (falls ? std::string(" (with what gravity adds on its way)") : "") +
+                           (coupled ? " in free flight (the fluid's braking not counted: no bound on it is known)" : "") +
                            " would overlap by " + fmt(worst, 3) + " of its radius before the contact stops it "
                            "(Kelvin-Voigt peak overlap, grains.kn = " + fmt(law.kn, 4) + " N/m per m), above " +
                            fmt(lim, 3) + " (1/1.2 of the DEM guard's limit " + fmt(guard, 2) + "). " +

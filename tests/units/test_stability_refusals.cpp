@@ -171,3 +171,22 @@ TEST_CASE("a dry grain dropped onto the floor: the speed gravity adds is in the 
   CHECK(m.find("grains.kn to at least 8.24e+03") != std::string::npos);
   CHECK(refusal(scene::parse_scene_text(drop("1e5"), "drop.toml")).empty());
 }
+
+TEST_CASE("a coupled grain fired at a wall is held to the free-flight impact bound", "[unit]") {
+  // measured (docs/stability.md): 8 m/s with kn 1.1e4 in water-like fluid reached the DEM guard
+  // although the fluid braked it; the fluid's braking has no known bound, so the check is free
+  // flight. 3 m/s at kn 1.1e4: 1.8 R, refused; at kn 1.1e5: 0.535 R, refused; 1 m/s at kn 1.1e5: accepted
+  auto sc = [](const char* v, const char* kn) {
+    return std::string("[scene]\nname = \"cw\"\neffects = [\"fluid\", \"grains\", \"coupling\"]\nduration = 0.01\n"
+                       "[domain]\nsize = [0.0184, 0.0276]\ndx = 4.6e-4\n"
+                       "[fluid]\ndensity = 847.0\nviscosity = 5e-5\ncollision = \"mrt\"\nlattice_speed = 30.0\n"
+                       "[boundary]\nleft = \"wall\"\nright = \"wall\"\nbottom = \"wall\"\ntop = \"wall\"\n"
+                       "[grains]\ndensity = 2230.0\nks = 1.1e5\nrestitution = 0.5\nfriction = 0.3\nkn = ") +
+           kn + "\n[[grain]]\ncenter = [0.0092, 0.0021]\nradius = 1.5e-3\nvelocity = [0.0, -" + v + "]\n";
+  };
+  const std::string m = refusal(scene::parse_scene_text(sc("3.0", "1.1e4"), "cw.toml"));
+  INFO(m);
+  CHECK(m.find("hitting a wall at 3 m/s in free flight") != std::string::npos);
+  CHECK(!refusal(scene::parse_scene_text(sc("3.0", "1.1e5"), "cw.toml")).empty());
+  CHECK(refusal(scene::parse_scene_text(sc("1.0", "1.1e5"), "cw.toml")).empty());
+}
