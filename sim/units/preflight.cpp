@@ -11,6 +11,7 @@
 #include "sim/dem/contact_params.hpp"
 #include "sim/dem/time_step.hpp"
 #include "sim/lbm/guard.hpp"
+#include "sim/units/preflight_detail.hpp"
 
 namespace je::units {
 
@@ -56,16 +57,16 @@ GrainRange grain_range(const scene::SceneSpec& s) {
   return g;
 }
 
-namespace {
+namespace detail {
 // Measurement only (scripts/stability_map.sh): with JETEROSION_STABILITY_MAP=1 in the
-// environment the Mach and grid-Reynolds refusals become warnings, so that the map can measure
-// what happens beyond the acceptance region (the runtime guard still stops a run at local
+// environment the Mach, grid-Reynolds, light-grain and fast-grain refusals are lifted (warnings),
+// so that the map can measure what happens beyond the acceptance region (the runtime guard still stops a run at local
 // Mach 0.35 or at a non-finite population). Off unless that variable is exactly "1".
 bool measuring_map() {
   const char* v = std::getenv("JETEROSION_STABILITY_MAP");
   return v && std::string(v) == "1";
 }
-std::string fmt(double v, int prec = 4) {
+std::string fmt(double v, int prec) {
   char b[64];
   std::snprintf(b, sizeof b, "%.*g", prec, v);
   return b;
@@ -83,7 +84,11 @@ std::string fmt_up(double v) {
   const double p = std::pow(10.0, std::floor(std::log10(v)) - 2);
   return fmt(std::ceil(v / p * (1 + 1e-12)) * p, 3);
 }
-}  // namespace
+}  // namespace detail
+using detail::fmt;
+using detail::fmt_down;
+using detail::fmt_up;
+using detail::measuring_map;
 
 std::string format_bytes(double b) {
   char out[64];
@@ -143,6 +148,7 @@ void estimate_memory(const scene::SceneSpec& s, const GrainRange& radii, Preflig
   }
   if (s.has(Effect::Grains)) m.dem = n_moving * 1024;
 }
+
 
 Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
   Preflight p;
@@ -253,6 +259,9 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
       p.s_eps = fl.s_eps;
       p.s_q = fl.mrt_magic_sq ? 8 * (2 - p.s_nu) / (8 - p.s_nu) : fl.s_q;
     }
+    // the solver's own check of its rates (each in (0, 2), TRT's odd rate too): its DomainError
+    // names the lbm parameter, which scene::located maps to the scene key and line
+    lbm::pick_stream_collide<double>(collision_params(s, p));
     add("dx", "cell size dx", s.dx, "m");
     add("dt", "LBM time step dt = dx / lattice_speed", p.scale.dt, "s");
     add("nx", "cells in x", p.nx, "");
@@ -343,39 +352,10 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
                              fmt_up(2 * s.grains.density * phi * s.grains.bed_height * g / 0.05) +
                              " N/m per m (5 % of R) or lower grains.bed_height");
     }
-    if (fluid && s.has(Effect::Coupling))
-      for (std::size_t i = 0; i < s.grains.list.size(); ++i) {
-        // A grain caged by the domain: the fluid the lattice sees around its hydraulic disk is
-        // thinner than kMinCageClearanceCells cells across in both directions, so the displaced
-        // fluid can only slip through a layer the lattice does not resolve, and the grain's
-        // added mass exceeds its own. The explicit coupling (the fluid force of one step moves
-        // the grain in the next) then amplifies round-off into spurious motion. Measured (dx =
-        // 4.6e-4 m, MRT, tau 0.533, rho_s/rho_f = 2.63, R = 2 dx, R_h = 1.6 dx, no contact ever):
-        // in a closed 5 x 5-cell box (clearance 1.8 cells) the kinetic energy grows by ~1e5 per
-        // 0.1 s from 1e-30 until the guard stops it at 0.6 s; in a 6 x 6-cell box (2.8 cells),
-        // a 5 x 20-cell channel, or with R = 1.5 dx it decays. Not the DEM step (halving dt
-        // grows it faster; the grain never touches a wall) nor the grain's size in cells.
-        const auto& g = s.grains.list[i];
-        const double dh = 2 * g.radius * s.grains.hydraulic_radius_factor;
-        const double cx = (s.lx - dh) / s.dx, cy = (s.ly - dh) / s.dx;
-        if (cx < kMinCageClearanceCells && cy < kMinCageClearanceCells)
-          throw InputError(f, "domain.size",
-                           "[[grain]] " + std::to_string(i) + " (hydraulic diameter " + fmt(dh, 3) + " m = " +
-                               fmt(dh / s.dx, 3) + " cells) nearly fills the " + fmt(s.lx / s.dx, 3) + " x " +
-                               fmt(s.ly / s.dx, 3) + "-cell domain: the fluid around it is at most " +
-                               fmt(std::max(cx, cy), 3) + " cells across (< " + fmt(kMinCageClearanceCells, 3) +
-                               "), too thin for the lattice, and the explicit grain-fluid coupling then gains energy "
-                               "from nothing. Enlarge domain.size to at least " +
-                               fmt_up(dh + kMinCageClearanceCells * s.dx) + " m in one direction or lower the grain's "
-                               "radius to at most " +
-                               fmt_down((std::max(s.lx, s.ly) - kMinCageClearanceCells * s.dx) /
-                                        (2 * s.grains.hydraulic_radius_factor)) + " m");
-      }
-    if (fluid && s.has(Effect::Coupling) && s.grains.density < s.fluid.density)
-      p.warnings.push_back("grains.density = " + fmt(s.grains.density, 4) + " kg/m^3 is below fluid.density = " +
-                           fmt(s.fluid.density, 4) + " kg/m^3: the grains are lighter than the fluid; the explicit "
-                           "coupling (fluid force of one step applied in the next) can go unstable for such grains "
-                           "(added-mass instability), whatever the lattice speed");
+    if (fluid && s.has(Effect::Coupling)) detail::check_cages(s);
+    if (fluid && s.has(Effect::Coupling)) detail::check_light_grains(s, radii, p);
+    if (fluid && s.has(Effect::Coupling)) detail::check_fast_coupled_grains(s, p);
+    detail::check_grain_impacts(s, radii, law);
     const double omega0 = std::sqrt(ct.kn / m_star);
     p.dem_contact_time = std::numbers::pi / (omega0 * std::sqrt(1 - zeta * zeta));
     p.dem_stability_dt = dem::damped_stability_bound(law, m_star);  // damped oscillator, explicit
@@ -421,6 +401,22 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
   estimate_memory(s, radii, p);
   add("memory_estimate", "memory estimate (lattice, fields, links, DEM)", p.memory.total(), "bytes");
   return p;
+}
+
+lbm::CollisionParams collision_params(const scene::SceneSpec& s, const Preflight& p) {
+  lbm::CollisionParams cp;
+  cp.model = s.fluid.collision == Collision::Bgk   ? lbm::Collision::Bgk
+             : s.fluid.collision == Collision::Trt ? lbm::Collision::Trt
+                                                   : lbm::Collision::Mrt;
+  cp.tau = p.tau;
+  cp.trt_lambda = s.fluid.trt_magic;
+  cp.s_e = s.fluid.s_e;
+  cp.s_eps = s.fluid.s_eps;
+  cp.s_q = s.fluid.s_q;
+  cp.magic_sq = s.fluid.mrt_magic_sq;
+  cp.force_x = p.scale.to_lattice_acceleration(s.fluid.body_force.x);
+  cp.force_y = p.scale.to_lattice_acceleration(s.fluid.body_force.y);
+  return cp;
 }
 
 std::string format_table(const Preflight& p) {
