@@ -3,9 +3,10 @@
 # of a difference with the paper, one cause at a time, on the reduced critical-velocity scene at the
 # paper's cell size (docs/paper_comparison.md has the table, README "Paper comparison" its summary).
 #
-#   scripts/sensitivity.sh [--jobs N] [--out DIR] [--only NAME[,NAME...]] [--seeds "1 2"] [--collect]
+#   scripts/sensitivity.sh [--jobs N] [--out DIR] [--dx M] [--only NAME[,NAME...]] [--seeds "1 2"] [--collect]
 #
-# Base: assets/scenes/critical_velocity.toml at domain.dx = 2.3e-4 m (13 cells per mean diameter),
+# Base: assets/scenes/critical_velocity.toml at domain.dx = 2.3e-4 m (13 cells per mean diameter;
+# --dx 4.6e-4 is the scene's own 6.5 cells, 8x cheaper, for more seeds),
 # D = 3 mm, nu = 5e-5 m^2/s, the quick study's ramp (0.30 m/s + 0.05 m/s^2), stop at onset, frames
 # off. Each case changes ONE thing from the base (table CASES below) and runs once per seed (same
 # seed = same deposited bed, except where the case changes the bed itself). Every run is
@@ -26,6 +27,7 @@ set -u
 BIN=${BIN:-build/jeterosion}
 SCENE=assets/scenes/critical_velocity.toml
 OUT=out/sensitivity
+DX=2.3e-4
 JOBS=2
 ONLY=
 SEEDS="1 2"
@@ -34,10 +36,11 @@ while [ $# -gt 0 ]; do
   case $1 in
     --jobs) JOBS=$2; shift ;;
     --out) OUT=$2; shift ;;
+    --dx) DX=$2; shift ;;
     --only) ONLY=$2; shift ;;
     --seeds) SEEDS=$2; shift ;;
     --collect) COLLECT=1 ;;
-    -h|--help) sed -n '2,25p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,27p' "$0"; exit 0 ;;
     *) echo "sensitivity.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
   shift
@@ -45,11 +48,14 @@ done
 command -v jq >/dev/null || { echo "sensitivity.sh: needs jq" >&2; exit 2; }
 
 # The base's overrides: the paper's cell size, no frames, the quick study's protocol.
-BASE_SETS="domain.dx=2.3e-4 output.frames=[] onset.stop_at_onset=true inlet.velocity=0.30 inlet.ramp=0.05 scene.duration=6.0"
+BASE_SETS="domain.dx=$DX output.frames=[] onset.stop_at_onset=true inlet.velocity=0.30 inlet.ramp=0.05 scene.duration=6.0"
 
 # name | what changes (for the table) | overrides added to the base (space-separated key=value)
-CASES='base|none (critical_velocity.toml at dx 0.23 mm; kt = 3.67e4 N/m per m, the former law)|
+CASES='base|none (critical_velocity.toml at --dx; its kt = 3.67e4 N/m per m: the former law)|
 ramp_0.02|inlet ramp 0.02 m/s^2 from 0.35 m/s (paper rate) instead of 0.05 from 0.30|inlet.velocity=0.35 inlet.ramp=0.02 scene.duration=12.0
+start_0.35|inlet start 0.35 m/s instead of 0.30 (ramp 0.05 m/s^2 kept)|inlet.velocity=0.35
+ramp_0.01|inlet ramp 0.01 m/s^2 from 0.35 m/s|inlet.velocity=0.35 inlet.ramp=0.01 scene.duration=20.0
+tall_box_H0.07|box 0.0897 m high: nozzle 0.07 m above the bed (the paper H) instead of 0.045 m|domain.size=[0.1196,0.0897] analysis.jet_height=0.07
 law_viscous|contact law: viscous reading without the kt spring (paper reading)|grains.kt=0
 law_spring|contact law: Cundall-Strack spring ks = 1.1e5 N/m per m, no kt|grains.tangential=spring grains.kt=0
 threshold_0.05|onset threshold 0.05 D instead of 0.1 D|onset.threshold=0.05
@@ -57,7 +63,6 @@ hydraulic_1.0|hydraulic radius factor 1.0 instead of 0.8|grains.hydraulic_radius
 settle_x4|bed settle time 0.2 s instead of 0.05 s|grains.settle_time=0.2
 rolling_visc_x0.1|rolling viscosity 1.1e3 instead of 1.1e4 N m s per m|grains.rolling_viscosity=1.1e3
 mach_0.074|lattice speed 14 m/s instead of 10 (Mach of 0.6 m/s: 0.074 instead of 0.104)|fluid.lattice_speed=14
-tall_box_H0.07|box 0.0897 m high: nozzle 0.07 m above the bed (the paper H) instead of 0.045 m|domain.size=[0.1196,0.0897] analysis.jet_height=0.07
 wide_bed|bed and box twice as wide (0.239 m, the paper bed is 0.263 m), nozzle centred|domain.size=[0.2392,0.0644] inlet.center=0.1196'
 
 selected() {  # is case $1 in --only (or no --only)?
@@ -74,7 +79,8 @@ if [ $COLLECT = 0 ]; then
     selected "$name" || continue
     for s in $SEEDS; do
       dir="$OUT/cases/${name}_s$s"
-      [ -f "$dir/summary.json" ] && continue
+      # finished runs are kept (an interrupted or failed one is run again)
+      [ -f "$dir/summary.json" ] && jq -e '.status == "stopped_at_onset" or .status == "done"' "$dir/summary.json" >/dev/null && continue
       echo "$name $s${sets:+ $sets}" >> "$JOBFILE"  # no trailing blank: xargs -L would join lines
     done
   done <<< "$CASES"
