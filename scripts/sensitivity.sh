@@ -55,6 +55,7 @@ CASES='base|none (critical_velocity.toml at --dx; its kt = 3.67e4 N/m per m: the
 ramp_0.02|inlet ramp 0.02 m/s^2 from 0.35 m/s (paper rate) instead of 0.05 from 0.30|inlet.velocity=0.35 inlet.ramp=0.02 scene.duration=12.0
 start_0.35|inlet start 0.35 m/s instead of 0.30 (ramp 0.05 m/s^2 kept)|inlet.velocity=0.35
 ramp_0.01|inlet ramp 0.01 m/s^2 from 0.35 m/s|inlet.velocity=0.35 inlet.ramp=0.01 scene.duration=20.0
+ramp_0.005|inlet ramp 0.005 m/s^2 from 0.35 m/s|inlet.velocity=0.35 inlet.ramp=0.005 scene.duration=40.0
 tall_box_H0.07|box 0.0897 m high: nozzle 0.07 m above the bed (the paper H) instead of 0.045 m|domain.size=[0.1196,0.0897] analysis.jet_height=0.07
 law_viscous|contact law: viscous reading without the kt spring (paper reading)|grains.kt=0
 law_spring|contact law: Cundall-Strack spring ks = 1.1e5 N/m per m, no kt|grains.tangential=spring grains.kt=0
@@ -63,6 +64,10 @@ hydraulic_1.0|hydraulic radius factor 1.0 instead of 0.8|grains.hydraulic_radius
 settle_x4|bed settle time 0.2 s instead of 0.05 s|grains.settle_time=0.2
 rolling_visc_x0.1|rolling viscosity 1.1e3 instead of 1.1e4 N m s per m|grains.rolling_viscosity=1.1e3
 mach_0.074|lattice speed 14 m/s instead of 10 (Mach of 0.6 m/s: 0.074 instead of 0.104)|fluid.lattice_speed=14
+spring_ramp_0.02|interaction: the spring law (as law_spring) with the ramp of ramp_0.02|grains.tangential=spring grains.kt=0 inlet.velocity=0.35 inlet.ramp=0.02 scene.duration=12.0
+viscous_ramp_0.02|interaction: the viscous law (as law_viscous) with the ramp of ramp_0.02|grains.kt=0 inlet.velocity=0.35 inlet.ramp=0.02 scene.duration=12.0
+nu_4e-5|viscosity 4e-5 instead of 5e-5 m^2/s (the paper Fig. 11 pair)|fluid.viscosity=4e-5
+tall_nu_4e-5|interaction: viscosity 4e-5 in the tall box (as tall_box_H0.07)|fluid.viscosity=4e-5 domain.size=[0.1196,0.0897] analysis.jet_height=0.07
 wide_bed|bed and box twice as wide (0.239 m, the paper bed is 0.263 m), nozzle centred|domain.size=[0.2392,0.0644] inlet.center=0.1196'
 
 selected() {  # is case $1 in --only (or no --only)?
