@@ -21,8 +21,10 @@
 #               change of U_c against the base, as the mean of the per-seed (paired) differences
 #               with its standard error sd/sqrt(n), and as the difference of the means with
 #               sqrt(sd_case^2/n + sd_base^2/n). With 2 seeds these are rough (1 degree of freedom).
-# Cost: ~4 CPU-minutes per base case on the 2-core development machine (docs/paper_comparison.md
-# lists each case's steps and CPU time).
+# Cost (measured 2026-12-16, 1 thread): 86-351 CPU s a run at 13 cells per D, 4-84 s at 6.5
+# cells; all 19 cases x 2 seeds: 17 CPU min at 6.5 cells, ~2 CPU h at 13 (docs/paper_comparison.md lists each
+# run's steps and CPU time). The wide_bed case deposits other beds: compare its mean, not the
+# paired change.
 set -u
 BIN=${BIN:-build/jeterosion}
 SCENE=assets/scenes/critical_velocity.toml
