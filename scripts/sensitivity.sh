@@ -70,6 +70,8 @@ spring_ramp_0.02|interaction: the spring law (as law_spring) with the ramp of ra
 viscous_ramp_0.02|interaction: the viscous law (as law_viscous) with the ramp of ramp_0.02|grains.kt=0 inlet.velocity=0.35 inlet.ramp=0.02 scene.duration=12.0
 nu_4e-5|viscosity 4e-5 instead of 5e-5 m^2/s (the paper Fig. 11 pair)|fluid.viscosity=4e-5
 tall_nu_4e-5|interaction: viscosity 4e-5 in the tall box (as tall_box_H0.07)|fluid.viscosity=4e-5 domain.size=[0.1196,0.0897] analysis.jet_height=0.07
+viscous_nu_4e-5|interaction: viscosity 4e-5 with the viscous law (as law_viscous)|fluid.viscosity=4e-5 grains.kt=0
+slow_nu_4e-5|interaction: viscosity 4e-5 with the ramp of ramp_0.005|fluid.viscosity=4e-5 inlet.velocity=0.35 inlet.ramp=0.005 scene.duration=40.0
 wide_bed|bed and box twice as wide (0.239 m, the paper bed is 0.263 m), nozzle centred|domain.size=[0.2392,0.0644] inlet.center=0.1196'
 
 selected() {  # is case $1 in --only (or no --only)?
