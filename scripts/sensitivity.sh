@@ -22,8 +22,8 @@
 #               with its standard error sd/sqrt(n), and as the difference of the means with
 #               sqrt(sd_case^2/n + sd_base^2/n). With 2 seeds these are rough (1 degree of freedom).
 # Cost (measured 2026-12-16, 1 thread): 86-351 CPU s a run at 13 cells per D, 4-84 s at 6.5
-# cells; all 19 cases x 2 seeds: 17 CPU min at 6.5 cells, ~2 CPU h at 13 (docs/paper_comparison.md lists each
-# run's steps and CPU time). The wide_bed case deposits other beds: compare its mean, not the
+# cells; all cases x 2 seeds: ~20 CPU min at 6.5 cells, ~2 CPU h at 13 cells
+# (docs/paper_comparison.md lists each run's steps and CPU time). The wide_bed case deposits other beds: compare its mean, not the
 # paired change.
 set -u
 BIN=${BIN:-build/jeterosion}
@@ -72,7 +72,9 @@ nu_4e-5|viscosity 4e-5 instead of 5e-5 m^2/s (the paper Fig. 11 pair)|fluid.visc
 tall_nu_4e-5|interaction: viscosity 4e-5 in the tall box (as tall_box_H0.07)|fluid.viscosity=4e-5 domain.size=[0.1196,0.0897] analysis.jet_height=0.07
 viscous_nu_4e-5|interaction: viscosity 4e-5 with the viscous law (as law_viscous)|fluid.viscosity=4e-5 grains.kt=0
 slow_nu_4e-5|interaction: viscosity 4e-5 with the ramp of ramp_0.005|fluid.viscosity=4e-5 inlet.velocity=0.35 inlet.ramp=0.005 scene.duration=40.0
-wide_bed|bed and box twice as wide (0.239 m, the paper bed is 0.263 m), nozzle centred|domain.size=[0.2392,0.0644] inlet.center=0.1196'
+settle_nu_4e-5|interaction: viscosity 4e-5 with the settle time of settle_x4|fluid.viscosity=4e-5 grains.settle_time=0.2
+wide_bed|bed and box twice as wide (0.239 m, the paper bed is 0.263 m), nozzle centred|domain.size=[0.2392,0.0644] inlet.center=0.1196
+wide_nu_4e-5|interaction: viscosity 4e-5 in the wide box (as wide_bed)|fluid.viscosity=4e-5 domain.size=[0.2392,0.0644] inlet.center=0.1196'
 
 selected() {  # is case $1 in --only (or no --only)?
   [ -z "$ONLY" ] && return 0
