@@ -23,8 +23,8 @@
 #               sqrt(sd_case^2/n + sd_base^2/n). With 2 seeds these are rough (1 degree of freedom).
 # Cost (measured 2026-12-16, 1 thread): 86-351 CPU s a run at 13 cells per D, 4-84 s at 6.5
 # cells; all cases x 2 seeds: ~20 CPU min at 6.5 cells, ~2 CPU h at 13 cells
-# (docs/paper_comparison.md lists each run's steps and CPU time). The wide_bed case deposits other beds: compare its mean, not the
-# paired change.
+# (docs/paper_comparison.md lists each run's steps and CPU time). The wide_* cases deposit other
+# beds: compare their means, not the paired changes.
 set -u
 BIN=${BIN:-build/jeterosion}
 SCENE=assets/scenes/critical_velocity.toml
