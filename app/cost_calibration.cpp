@@ -2,6 +2,7 @@
 // stage timers (see cost_model.hpp), written to the calibration file.
 #include <omp.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -88,53 +89,70 @@ CostCoefficients calibrate_cost_model(bool quick) {
       std::printf("  %-12s %.3g s per cell-step (%.1f MLUPS)\n", cell_key(m, p).c_str(), c.c_cell[cell_key(m, p)],
                   1e-6 / c.c_cell[cell_key(m, p)]);
     }
-  // fixed disks: 40 obstacles of radius 2 mm
+  // Link stages: t/step = c_*_step + link cells * c_* * m, the line through two scenes that differ
+  // only in their disk count (a stage's fork/join and per-step bookkeeping are ~20-40 us, which
+  // one small scene would fold into the per-link cost: 2x too high for the shipped beds).
+  // fixed disks: 1 and 2 rows of 20 obstacles of radius 2 mm
   {
-    std::string ob;
-    for (int i = 0; i < 20; ++i)
-      for (int k = 0; k < 2; ++k) {
-        char e[128];
-        std::snprintf(e, sizeof e, "[[obstacle]]\ncenter = [%g, %g]\nradius = 0.002\n", 0.004 + 0.0058 * i,
-                      0.003 + 0.005 * k);
-        ob += e;
+    auto fixed = [&](int rows) {
+      std::string ob;
+      for (int i = 0; i < 20; ++i)
+        for (int k = 0; k < rows; ++k) {
+          char e[128];
+          std::snprintf(e, sizeof e, "[[obstacle]]\ncenter = [%g, %g]\nradius = 0.002\n", 0.004 + 0.0058 * i,
+                        0.003 + 0.005 * k);
+          ob += e;
+        }
+      auto spec =
+          scene::parse_scene_text(box_scene("mrt", "double", dur, ob, "\"fluid\", \"obstacles\""), "calibration");
+      const double links = perimeter_cells(sim::load_fixed_disks(spec).rh, spec.dx);
+      double best = HUGE_VAL, m = 1;
+      for (int rep = 0; rep < reps; ++rep) {
+        sim::Simulation s(spec);
+        while (!s.finished()) s.step();
+        m = link_memory_factor(double(s.cells()) * 2 * 9 * 8);
+        best = std::min(best, stage_sum(s, {"coupling.fixed_links"}) / double(s.steps()));
       }
-    auto spec = scene::parse_scene_text(box_scene("mrt", "double", dur, ob, "\"fluid\", \"obstacles\""), "calibration");
-    const double links = perimeter_cells(sim::load_fixed_disks(spec).rh, spec.dx);
-    c.c_fixed = HUGE_VAL;
-    for (int rep = 0; rep < reps; ++rep) {
-      sim::Simulation s(spec);
-      while (!s.finished()) s.step();
-      const double m = link_memory_factor(double(s.cells()) * 2 * 9 * 8);
-      c.c_fixed = std::min(c.c_fixed, stage_sum(s, {"coupling.fixed_links"}) / (double(s.steps()) * links * m));
-    }
-    std::printf("  fixed links  %.3g s per link-cell-step\n", c.c_fixed);
+      return std::array<double, 3>{links, best, m};
+    };
+    const auto f1 = fixed(1), f2 = fixed(2);
+    c.c_fixed = std::max(0.0, (f2[1] - f1[1]) / (f2[0] - f1[0]) / f2[2]);
+    c.c_fixed_step = std::max(0.0, f1[1] - f1[0] * c.c_fixed * f1[2]);
+    std::printf("  fixed links  %.3g s per link-cell-step + %.3g s per step\n", c.c_fixed, c.c_fixed_step);
   }
-  // coupled grains: 2 rows of 38 grains (D 3 mm) resting on the bottom wall
+  // coupled grains: 1 and 2 rows of 38 grains (D 3 mm) resting on the bottom wall
   {
-    std::string gr = "[grains]\ndensity = 2230.0\nkn = 1.1e5\nks = 1.1e5\nrestitution = 0.5\nfriction = 0.3\n"
-                     "[gravity]\ng = [0.0, -9.81]\n[coupling]\nwall = \"bouzidi\"\nmax_subcycles = 2\n";
-    for (int i = 0; i < 38; ++i)
-      for (int k = 0; k < 2; ++k) {
-        char e[160];
-        std::snprintf(e, sizeof e, "[[grain]]\ncenter = [%g, %g]\nradius = 0.0015\n", 0.0025 + 0.00305 * i + 0.0015 * k,
-                      0.0015 + 0.0026 * k);
-        gr += e;
+    auto coupled = [&](int rows) {
+      std::string gr = "[grains]\ndensity = 2230.0\nkn = 1.1e5\nks = 1.1e5\nrestitution = 0.5\nfriction = 0.3\n"
+                       "[gravity]\ng = [0.0, -9.81]\n[coupling]\nwall = \"bouzidi\"\nmax_subcycles = 2\n";
+      for (int i = 0; i < 38; ++i)
+        for (int k = 0; k < rows; ++k) {
+          char e[160];
+          std::snprintf(e, sizeof e, "[[grain]]\ncenter = [%g, %g]\nradius = 0.0015\n",
+                        0.0025 + 0.00305 * i + 0.0015 * k, 0.0015 + 0.0026 * k);
+          gr += e;
+        }
+      auto spec = scene::parse_scene_text(
+          box_scene("mrt", "double", dur, gr, "\"fluid\", \"grains\", \"gravity\", \"coupling\""), "calibration");
+      const double links = perimeter_cells(sim::load_grains(spec).rh, spec.dx);
+      double best = HUGE_VAL, dem = HUGE_VAL, m = 1;
+      for (int rep = 0; rep < reps; ++rep) {
+        sim::Simulation s(spec);
+        while (!s.finished()) s.step();
+        const double n = double(s.grain_count()), steps = double(s.steps()), sub = s.plan().subcycles();
+        m = link_memory_factor(double(s.cells()) * 2 * 9 * 8);
+        best = std::min(best, stage_sum(s, {"coupling.grain_links", "coupling.solid_map"}) / steps);
+        dem = std::min(dem, stage_sum(s, {"dem.body_force", "dem.neighbours", "dem.contacts", "dem.integrate",
+                                          "probe.onset"}) / (steps * sub * n));
       }
-    auto spec = scene::parse_scene_text(
-        box_scene("mrt", "double", dur, gr, "\"fluid\", \"grains\", \"gravity\", \"coupling\""), "calibration");
-    const double links = perimeter_cells(sim::load_grains(spec).rh, spec.dx);
-    c.c_moving = c.c_grain = HUGE_VAL;
-    for (int rep = 0; rep < reps; ++rep) {
-      sim::Simulation s(spec);
-      while (!s.finished()) s.step();
-      const double n = double(s.grain_count()), steps = double(s.steps()), sub = s.plan().subcycles();
-      const double m = link_memory_factor(double(s.cells()) * 2 * 9 * 8);
-      c.c_moving =
-          std::min(c.c_moving, stage_sum(s, {"coupling.grain_links", "coupling.solid_map"}) / (steps * links * m));
-      c.c_grain = std::min(c.c_grain, stage_sum(s, {"dem.body_force", "dem.neighbours", "dem.contacts",
-                                                    "dem.integrate", "probe.onset"}) / (steps * sub * n));
-    }
-    std::printf("  moving links %.3g s per link-cell-step; DEM %.3g s per grain-substep\n", c.c_moving, c.c_grain);
+      return std::array<double, 4>{links, best, m, dem};
+    };
+    const auto g1 = coupled(1), g2 = coupled(2);
+    c.c_moving = std::max(0.0, (g2[1] - g1[1]) / (g2[0] - g1[0]) / g2[2]);
+    c.c_moving_step = std::max(0.0, g1[1] - g1[0] * c.c_moving * g1[2]);
+    c.c_grain = g2[3];
+    std::printf("  moving links %.3g s per link-cell-step + %.3g s per step; DEM %.3g s per grain-substep\n",
+                c.c_moving, c.c_moving_step, c.c_grain);
   }
   // dry DEM (settling, grains-only scenes): t/step = c_dem_step + grains * c_grain_dry, from 2 and
   // from 4 rows of 38 grains resting on the floor (the two-point fit of that line)

@@ -121,8 +121,10 @@ CostPrediction predict(const CostInputs& in, const CostCoefficients& c) {
   if (in.fluid) {
     p.stage_s["lbm"] = in.steps * in.cells * cc;
     const double m = link_memory_factor(in.lattice_bytes);
-    p.stage_s["fixed_links"] = in.steps * in.fixed_link_cells * c.c_fixed * m;
-    p.stage_s["moving_links"] = in.steps * in.moving_link_cells * c.c_moving * m;
+    p.stage_s["fixed_links"] =
+        in.fixed_link_cells > 0 ? in.steps * (in.fixed_link_cells * c.c_fixed * m + c.c_fixed_step) : 0.0;
+    p.stage_s["moving_links"] =
+        in.moving_link_cells > 0 ? in.steps * (in.moving_link_cells * c.c_moving * m + c.c_moving_step) : 0.0;
     p.stage_s["dem"] = in.steps * in.subcycles * in.grains * c.c_grain;
     p.stage_s["frames"] = in.frames * (in.cells * c.c_field + in.pixels * c.c_pixel);
   } else {
@@ -136,23 +138,29 @@ CostPrediction predict(const CostInputs& in, const CostCoefficients& c) {
 }
 
 CostCoefficients default_coefficients(int threads) {
-  // From `jeterosion bench` on the 2-core development machine, nothing else running
-  // (2026-12-15, 2 threads; README "Benchmarks"): bulk kernel MLUPS on 2000^2 plus the ~5 % of
-  // lbm.boundary and the guard; per link cell from the paper's fixed-bed scene (fixed_links
-  // 1.124 ms per step over 2,494 disks of 32.8 link cells, 109 MB lattice: m = 3.18) and the
-  // erosion-onset scene (grain_links + solid_map 0.147 ms per step over 284 grains of 16.2 link
-  // cells, 5.2 MB: m = 1.10; DEM 0.043 ms per step over 2 sub-cycles x 284 grains); frames ~ 30 ms each at 1024 x 768 (render + PNG); the deposition
-  // of a Table-1 bed ~ 76,000 DEM steps of the whole bed (5.8 ms per grain).
+  // Fitted to the shipped scenes' own stage timers on the 2-core development machine, quiet,
+  // 2 threads (2026-12-16, `jeterosion run SCENE` "time per stage"; the machine's speed itself
+  // varied by up to ~1.7x between runs minutes apart, which bounds what any fit can promise):
+  // bulk stages (stream_collide + boundary) per cell-step 3.24e-9 (jet_fixed_bed, 0.05 s),
+  // 2.97e-9 (free_jet, 0.2 s), 4.16e-9 (critical_velocity, 0.5 s), 3.83e-9 (erosion_onset),
+  // 4.41e-9 (erosion_onset_paper, 0.06 s): 3.8e-9; the models alike within 1 % and float 0.68x
+  // (`bench --only cost`, 400 x 200). Moving links (grain_links + solid_map) per link cell and
+  // step 1.92e-8 on erosion_onset (5.2 MB lattice) and critical_velocity, 3.98e-8 on the paper
+  // onset lattice (109 MB): m = 1 + bytes / 92 MB through both, c_moving 1.82e-8. Fixed links
+  // 0.589 ms per step over 2,494 disks of 32.8 link cells on the paper bed (m = 2.19): 3.3e-9.
+  // DEM per grain-substep 6.1e-8 (paper) and 7.3e-8 (erosion_onset). Per-step fixed costs of
+  // the link stages from the calibration's two-point fit (2-3 us). Frames ~ 30 ms each at
+  // 1024 x 768 (render + PNG); the deposition of a Table-1 bed ~ 76,000 DEM steps of the whole
+  // bed (5.8 ms per grain).
   CostCoefficients c;
   c.threads = 2;
-  // mrt/double: the mean of the shipped scenes' bulk stages (5.0e-9 s on the erosion-onset
-  // lattice, 5.95e-9 on the paper's onset lattice, 6.7e-9 on the paper's fixed bed, whose kernel
-  // also skips solid cells); the others in the ratios of the 2000^2 bench
-  c.c_cell = {{"bgk/double", 5.6e-9}, {"trt/double", 5.8e-9}, {"mrt/double", 5.9e-9},
-              {"bgk/float", 2.8e-9},  {"trt/float", 2.9e-9},  {"mrt/float", 3.0e-9}};
-  c.c_fixed = 4.3e-9;
-  c.c_moving = 2.9e-8;
-  c.c_grain = 7.6e-8;
+  c.c_cell = {{"bgk/double", 3.8e-9}, {"trt/double", 3.8e-9}, {"mrt/double", 3.8e-9},
+              {"bgk/float", 2.6e-9},  {"trt/float", 2.6e-9},  {"mrt/float", 2.6e-9}};
+  c.c_fixed = 3.3e-9;
+  c.c_moving = 1.82e-8;
+  c.c_fixed_step = 2e-6;
+  c.c_moving_step = 3e-6;
+  c.c_grain = 7.0e-8;
   // dry DEM: the line through grain_pile.toml (6 grains, 7.2 us per step) and bed_small.toml
   // (69 grains, 9.1 us per step), quiet, 2 threads (scripts/cost_model_check.sh, time loop alone)
   c.c_grain_dry = 3.0e-8;
@@ -188,6 +196,8 @@ io::Json to_json(const CostCoefficients& c) {
   for (auto& [k, v] : c.c_cell) j["c_cell_s_per_cell_step"][k] = v;
   j["c_fixed_s_per_link_cell_step"] = c.c_fixed;
   j["c_moving_s_per_link_cell_step"] = c.c_moving;
+  j["c_fixed_step_s_per_step"] = c.c_fixed_step;
+  j["c_moving_step_s_per_step"] = c.c_moving_step;
   j["c_grain_s_per_grain_substep"] = c.c_grain;
   j["c_grain_dry_s_per_grain_step"] = c.c_grain_dry;
   j["c_dem_step_s_per_dry_step"] = c.c_dem_step;
@@ -223,7 +233,10 @@ bool parse_block(const std::string& text, int threads, CostCoefficients& c) {
   ok = num("c_field_s_per_cell_frame", c.c_field) && ok;
   ok = num("c_pixel_s_per_pixel_frame", c.c_pixel) && ok;
   ok = num("t_setup_s", c.t_setup) && ok;
-  if (double v; num("c_dem_step_s_per_dry_step", v)) c.c_dem_step = v;  // optional: files written before it keep the default
+  // optional: files written before these terms keep the defaults
+  if (double v; num("c_dem_step_s_per_dry_step", v)) c.c_dem_step = v;
+  if (double v; num("c_fixed_step_s_per_step", v)) c.c_fixed_step = v;
+  if (double v; num("c_moving_step_s_per_step", v)) c.c_moving_step = v;
   c.threads = threads;
   return ok;
 }

@@ -6,14 +6,15 @@
 //   t = t_setup + t_bed + t_settle + steps * [ cells * c_cell(model, precision)        lbm.stream_collide + boundary
 //                                             + fixed_link_cells * c_fixed * m        coupling.fixed_links
 //                                             + moving_link_cells * c_moving * m      grain_links + solid_map
+//                                             + c_fixed_step, c_moving_step           (where such links exist)
 //                                             + n_sub * grains * c_grain ]            dem.* (contacts ~ 3 per grain)
 //       + frames * (cells * c_field + pixels * c_pixel)                                output.frames
-//   m = 1 + lattice bytes / 50 MB
+//   m = 1 + lattice bytes / 92 MB
 //
 // The bulk kernel streams the lattice (cost per cell flat with its size); the link stages touch
 // it at scattered places around each disk, which costs more once the lattice no longer fits the
-// caches: per link cell, 3.2e-8 s on the 5 MB erosion-onset lattice and 9.2e-8 s on the 109 MB
-// paper lattice (2 threads, README bench); the factor m with 50 MB is the fit through those two
+// caches: per link cell, 1.92e-8 s on the 5 MB erosion-onset lattice and 3.98e-8 s on the 109 MB
+// paper lattice (2 threads, quiet, 2026-12-16); the factor m with 92 MB is the fit through those two
 // points (a hypothesis about the memory hierarchy, not a measurement of it).
 // "link cells" are the disks' perimeters in cells (sum of 2 pi r_h / dx): the Bouzidi links of a
 // disk are proportional to it. t_bed (generated beds): grains * c_bed_grain (the deposition's
@@ -66,6 +67,7 @@ CostInputs cost_inputs(const scene::SceneSpec& s);
 struct CostCoefficients {  // seconds per unit
   std::map<std::string, double> c_cell;  // "mrt/double" ... per cell-step
   double c_fixed = 0, c_moving = 0;      // per link-cell-step
+  double c_fixed_step = 0, c_moving_step = 0;  // per step of a scene with such links, fixed
   double c_grain = 0, c_grain_dry = 0;   // per grain-substep (coupled), per grain-step (settling)
   double c_dem_step = 0;                 // per dry DEM step, fixed (fork/joins, timers)
   double c_bed_grain = 0;                // per generated grain
@@ -82,7 +84,7 @@ struct CostPrediction {
   bool upper_bound = false;
 };
 CostPrediction predict(const CostInputs& in, const CostCoefficients& c);
-inline constexpr double kLinkCacheBytes = 50e6;  // m = 1 + lattice bytes / kLinkCacheBytes
+inline constexpr double kLinkCacheBytes = 92e6;  // m = 1 + lattice bytes / kLinkCacheBytes
 inline double link_memory_factor(double lattice_bytes) { return 1 + lattice_bytes / kLinkCacheBytes; }
 double predict_memory_bytes(const CostInputs& in);  // the scene's data, without kProcessBytes
 // Peak resident size of a run whose data is negligible, measured with GNU time on the

@@ -32,7 +32,7 @@ TEST_CASE("Cost model: each stage is linear in its counts", "[cost]") {
   auto p = predict(in, c);
   CHECK(p.stage_s["lbm"] == Approx(1e8 * c.c_cell["mrt/double"]));
   CHECK(p.stage_s["dem"] == Approx(1000 * 2 * 300 * c.c_grain));
-  CHECK(p.stage_s["moving_links"] == Approx(1000 * 5000 * c.c_moving * link_memory_factor(in.lattice_bytes)));
+  CHECK(p.stage_s["moving_links"] == Approx(1000 * (5000 * c.c_moving * link_memory_factor(in.lattice_bytes) + c.c_moving_step)));
   double sum = 0;
   for (auto& [k, v] : p.stage_s) sum += v;
   CHECK(p.wall_s == Approx(sum));
@@ -43,8 +43,12 @@ TEST_CASE("Cost model: each stage is linear in its counts", "[cost]") {
   CHECK(p2.stage_s["setup"] == Approx(p.stage_s["setup"]));  // fixed costs do not scale with steps
   in2 = in;  // link stages cost more per link once the lattice outgrows the caches
   in2.lattice_bytes = 2 * kLinkCacheBytes;
-  CHECK(predict(in2, c).stage_s["moving_links"] == Approx(3 * 1000 * 5000 * c.c_moving));
+  CHECK(predict(in2, c).stage_s["moving_links"] == Approx(1000 * (3 * 5000 * c.c_moving + c.c_moving_step)));
   CHECK(predict(in2, c).stage_s["lbm"] == Approx(p.stage_s["lbm"]));
+  in2 = in;  // a scene without disks pays no link stage, not even its per-step part
+  in2.fixed_link_cells = in2.moving_link_cells = 0;
+  CHECK(predict(in2, c).stage_s["fixed_links"] == 0);
+  CHECK(predict(in2, c).stage_s["moving_links"] == 0);
   in2 = in;
   in2.precision = 1;
   CHECK(predict(in2, c).stage_s["lbm"] < p.stage_s["lbm"]);  // float moves half the bytes
