@@ -18,9 +18,11 @@ namespace je::units {
 //   onset:    erosion_onset.toml --set onset.stop_at_onset=true, levels 4.19, 6.45, 8.7, 12.9, 17.4
 //             cells per mean diameter: error of the onset time against 17.4 cells (12.9 cells is
 //             dx = 0.23 mm, the paper's cell size; same first mover, grain 258, at every level)
-//   critical: critical_velocity.toml with the quick study's ramp (0.30 m/s + 0.05 m/s^2, seed 1),
-//             6.57 and 9.2 cells, viscosities 5e-5 and 4e-5 m^2/s: the larger error of the critical
-//             inlet velocity against 9.2 cells (a lower bound: no 13-cell level was affordable)
+//   critical: critical_velocity.toml with the quick study's ramp (0.30 m/s + 0.05 m/s^2), viscosity
+//             5e-5 m^2/s, 6.57, 9.2 and 13.04 cells (seed 1; the 13.04-cell level and seed 2 from
+//             scripts/sensitivity.sh, docs/paper_comparison.md): the larger error over the seeds of
+//             the critical inlet velocity against 13.04 cells. Seed 1's bed creeps before it
+//             fails and moves 12.9 % lower at 13.04 cells; seed 2's is within 1.0 %.
 //   fixed:    jet_fixed_bed_ci.toml --cells-per-d 4.35,6.5,9.2,13,18.4: the largest error of peak
 //             wall shear, pressure peak and mean load of the 3 most loaded grains, against 18.4
 // All three use 3 mm beds of polydispersity 1.5 and hydraulic radius factor 0.8, so a level of
@@ -34,7 +36,7 @@ std::string fmt(double v, int prec) {
   return b;
 }
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kOnsetFinest = 17.4, kCriticalFinest = 9.2, kFixedFinest = 18.4;
+constexpr double kOnsetFinest = 17.4, kCriticalFinest = 13.04, kFixedFinest = 18.4;
 }  // namespace
 
 const std::vector<MeasuredResolutionError>& measured_resolution_errors() {
@@ -44,9 +46,10 @@ const std::vector<MeasuredResolutionError>& measured_resolution_errors() {
       {4.36, kNaN, kNaN, 21.0},  // grain load 0.1009 against 0.0833 N/m (shear 11 %, pressure 9.7 %)
       {6.45, 2.4, kNaN, kNaN},   // onset 0.2986 s
       {6.51, kNaN, kNaN, 6.5},   // wall shear 8.25 against 7.75 Pa (load 5.8 %, pressure 0.9 %)
-      {6.57, kNaN, 1.3, kNaN},   // u_c 0.4276 against 0.4332 m/s at nu 4e-5 (0.2 % at 5e-5)
+      {6.57, kNaN, 12.9, kNaN},  // u_c 0.4413 against 0.3908 m/s (seed 1; seed 2 0.4246 against 0.4291)
       {8.7, 0.3, kNaN, kNaN},    // onset 0.2924 s
       {9.2, kNaN, kNaN, 1.5},    // wall shear 7.86 Pa (load 0.5 %, pressure 0.6 %)
+      {9.2, kNaN, 12.7, kNaN},   // u_c 0.4403 against 0.3908 m/s (seed 1)
       {12.9, 0.33, kNaN, kNaN},  // onset 0.2925 s
       {13.0, kNaN, kNaN, 1.4},   // wall shear 7.64 Pa (pressure 0.6 %, load 0.5 %)
   };
