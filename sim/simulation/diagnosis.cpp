@@ -32,6 +32,42 @@ long reported_grain(const std::string& m) {
 
 }  // namespace
 
+// A fluid failure inside the bed: the narrowest fluid gap between the hydraulic disks of the
+// grains around the failed cell. Seen once (critical_velocity.toml at 6.5 cells per D with
+// grains.hydraulic_radius_factor = 1.0: non-positive density in the bed at t = 0.43 s, the same
+// scene at 0.8 stable): pores closed to about a cell leave fluid nodes between two moving
+// bounce-back surfaces, covered and refilled as the grains shift. That this is the mechanism is a
+// hypothesis; the note names the geometry, which is a measurement, and the two knobs.
+std::string Simulation::pore_note() const {
+  auto& I = *impl_;
+  if (!I.fluid || !I.disks) return "";
+  const lbm::GuardReport r = I.fluid->guard();
+  if (r.ok || r.x < 0) return "";
+  const dem::Disks& g = *I.disks;
+  const double f = spec_.grains.hydraulic_radius_factor, dx = spec_.dx;
+  const double cx = (r.x + 0.5) * dx, cy = (r.y + 0.5) * dx;
+  std::vector<std::size_t> near;  // hydraulic surface within 2 cells of the failed cell
+  for (std::size_t i = 0; i < g.size(); ++i)
+    if (std::hypot(g.x[i] - cx, g.y[i] - cy) - f * g.r[i] <= 2 * dx) near.push_back(i);
+  double best = HUGE_VAL;
+  std::size_t a = 0, b = 0;
+  for (std::size_t p = 0; p < near.size(); ++p)
+    for (std::size_t q = p + 1; q < near.size(); ++q) {
+      const std::size_t i = near[p], j = near[q];
+      const double gap = std::hypot(g.x[i] - g.x[j], g.y[i] - g.y[j]) - f * (g.r[i] + g.r[j]);
+      if (gap < best) best = gap, a = i, b = j;
+    }
+  if (!(best < 2 * dx)) return "";
+  char t[640];
+  std::snprintf(t, sizeof t,
+                " [The failed cell lies in a pore of the bed: the fluid gap between the hydraulic disks of grains %zu "
+                "and %zu is %.2g cells%s (grains.hydraulic_radius_factor = %.3g). Pores closed to about a cell put fluid "
+                "nodes between two moving bounce-back walls; a likely cause here. Fix: lower "
+                "grains.hydraulic_radius_factor (0.8 is the paper's) or refine domain.dx.]",
+                a, b, best / dx, best < 0 ? ", i.e. they overlap" : "", f);
+  return t;
+}
+
 Simulation::Diagnosis Simulation::diagnose(const std::string& reported) const {
   auto& I = *impl_;
   Diagnosis d{"", reported};
@@ -39,7 +75,11 @@ Simulation::Diagnosis Simulation::diagnose(const std::string& reported) const {
     if (std::string fluid = fluid_health(); !fluid.empty())
       d.text = fluid + " [reported first as a symptom by the grains: " + reported + "]";
   d.failed_part = is_fluid_report(d.text) ? "fluid" : "grains";
-  if (!spec_.has(scene::Effect::Coupling) || !I.disks || !(spec_.grains.density < spec_.fluid.density)) return d;
+  if (!spec_.has(scene::Effect::Coupling) || !I.disks) return d;
+  if (!(spec_.grains.density < spec_.fluid.density)) {
+    if (d.failed_part == "fluid") d.text += pore_note();
+    return d;
+  }
 
   // Light coupled grains (preflight accepted them above its measured limit, preflight.cpp
   // check_light_grains): the added-mass instability starts at the grain, so the fluid fails at

@@ -88,3 +88,27 @@ TEST_CASE("a light grain that goes unstable: summary.json names the grains as th
   CHECK(d.find("grain 0 (lighter than the fluid: grains.density / fluid.density = 0.059") == 0);
   fs::remove_all(dir);
 }
+
+TEST_CASE("a fluid failure in a bed pore names the pore, its two grains and the knobs", "[slow]") {
+  // Found by the sensitivity study (docs/paper_comparison.md): the reduced critical-velocity scene
+  // at 6.5 cells per D with grains.hydraulic_radius_factor = 1.0 and seed 2 went unstable at
+  // t = 0.43 s (non-positive density in the bed), and the diagnosis blamed the grid Reynolds
+  // number and the Mach number only. Whatever the mechanism, the failed cell's geometry is known:
+  // the diagnosis must name it.
+  const std::string dir = base("pore");
+  fs::remove_all(dir);
+  std::string err;
+  const int rc = run("run " + kScenes +
+                         "critical_velocity.toml --set grains.hydraulic_radius_factor=1.0 --set scene.seed=2 "
+                         "--set scene.duration=0.6 --quiet --no-checkpoints --threads 2 --out " + dir,
+                     &err);
+  REQUIRE(rc == 3);  // measured: unstable at t = 0.43 s
+  std::ifstream f(dir + "/summary.json");
+  const auto j = nlohmann::json::parse(f);
+  INFO(j.dump(1));
+  CHECK(j["failed_part"] == "fluid");
+  const std::string d = j["diagnosis"];
+  CHECK(d.find("The failed cell lies in a pore of the bed") != std::string::npos);
+  CHECK(d.find("grains.hydraulic_radius_factor = 1") != std::string::npos);
+  fs::remove_all(dir);
+}
