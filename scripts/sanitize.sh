@@ -39,6 +39,9 @@ export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
 #   MPI_Init/MPI_Finalize, in its own libmpi and in plugins it has unloaded by exit (reported as
 #   <unknown module>, so no suppression can name them); the study itself runs under ASan in the
 #   `--jobs 2` test without MPI
-EXCLUDE="mpirun"
+#   tau 0.51: 0.25 s of the erosion-onset scene at low viscosity, a physics regression (18 s
+#   under ASan, the last test to finish, on the CI path); its code paths are the coupled step's,
+#   which the shorter coupled tests cover under ASan
+EXCLUDE="mpirun|tau 0.51"
 cd build-asan
 ctest --output-on-failure -j"$(nproc)" --timeout 1500 -L fast -E "$EXCLUDE"
