@@ -72,11 +72,15 @@ struct MovingGrainsOptions {
   double relink_tolerance = 1e-3;
   bool refill_nonequilibrium = true;  // false: plain f^eq(rho_bar, u_w) refill
   // Above this many grains to rebuild or re-fraction in one update the per-grain passes run in
-  // parallel. Below, an OpenMP fork/join is not repaid: the work is ~1-3 us per grain, and on
-  // a loaded machine a join waits for a descheduled thread (paper bed, ~200 grains per update,
-  // 2 threads on the shared 2-core machine: 6.5-7.3 ms per update parallel vs 1.6-2.7 ms
-  // serial, measured side by side). Initialisation and mass motion (> 1024) use the threads.
-  std::size_t parallel_grains = 1024;
+  // parallel (per-grain buffers, shared state changed serially in grain order: same bits at any
+  // thread count). Below, an OpenMP fork/join is not repaid (the work is ~1-3 us per grain).
+  // Measured on the quiet 2-core machine, paper-scale onset bed after 200 steps (300-660 grains
+  // re-fractioned per update), `jeterosion bench --only coupled` side by side, twice:
+  // coupling.solid_map 0.46-0.48x the bulk kernel with 1024 (serial there), 0.28-0.29x with 64;
+  // the whole coupled step 2-11 % faster. (On the loaded machine of an earlier session the
+  // parallel passes were slower, 6.5-7.3 vs 1.6-2.7 ms per update: a join waits for a
+  // descheduled thread.)
+  std::size_t parallel_grains = 64;
   LatticeScale scale;                 // only for SI in the diagnostics
   std::vector<Segment> inlets;        // a grain touching one is reported
 };
