@@ -65,6 +65,22 @@ double stage_sum(const sim::Simulation& s, std::initializer_list<const char*> na
       if (st.name == n) t += st.seconds;
   return t;
 }
+// Runs `spec` to its end `reps` times; the best (least load-disturbed) seconds per step of the
+// named stages, with the run's lattice cells and grain count.
+struct PerStep {
+  double seconds = HUGE_VAL, cells = 0, grains = 0;
+};
+PerStep best_per_step(const scene::SceneSpec& spec, int reps, std::initializer_list<const char*> stages) {
+  PerStep b;
+  for (int rep = 0; rep < reps; ++rep) {
+    sim::Simulation s(spec);
+    while (!s.finished()) s.step();
+    b.seconds = std::min(b.seconds, stage_sum(s, stages) / double(s.steps()));
+    b.cells = double(s.cells());
+    b.grains = double(s.grain_count());
+  }
+  return b;
+}
 }  // namespace
 
 CostCoefficients calibrate_cost_model(bool quick) {
@@ -78,20 +94,14 @@ CostCoefficients calibrate_cost_model(bool quick) {
   for (int m = 0; m < 3; ++m)
     for (int p = 0; p < 2; ++p) {
       auto spec = scene::parse_scene_text(box_scene(kModels[m], kPrecisions[p], dur, "", "\"fluid\""), "calibration");
-      double best = HUGE_VAL;
-      for (int rep = 0; rep < reps; ++rep) {  // best of reps: the least load-disturbed
-        sim::Simulation s(spec);
-        while (!s.finished()) s.step();
-        const double t = stage_sum(s, {"lbm.stream_collide", "lbm.boundary", "probe.guard"});
-        best = std::min(best, t / (double(s.steps()) * double(s.cells())));
-      }
-      c.c_cell[cell_key(m, p)] = best;
+      const PerStep b = best_per_step(spec, reps, {"lbm.stream_collide", "lbm.boundary", "probe.guard"});
+      c.c_cell[cell_key(m, p)] = b.seconds / b.cells;
       std::printf("  %-12s %.3g s per cell-step (%.1f MLUPS)\n", cell_key(m, p).c_str(), c.c_cell[cell_key(m, p)],
                   1e-6 / c.c_cell[cell_key(m, p)]);
     }
   // Link stages: t/step = c_*_step + link cells * c_* * m, the line through two scenes that differ
-  // only in their disk count (a stage's fork/join and per-step bookkeeping are ~20-40 us, which
-  // one small scene would fold into the per-link cost: 2x too high for the shipped beds).
+  // only in their disk count, so a stage's per-step cost (fork/join, bookkeeping) is not folded
+  // into the per-link one (measured 2-3 us per step, 2 threads: small next to the links).
   // fixed disks: 1 and 2 rows of 20 obstacles of radius 2 mm
   {
     auto fixed = [&](int rows) {
@@ -106,14 +116,8 @@ CostCoefficients calibrate_cost_model(bool quick) {
       auto spec =
           scene::parse_scene_text(box_scene("mrt", "double", dur, ob, "\"fluid\", \"obstacles\""), "calibration");
       const double links = perimeter_cells(sim::load_fixed_disks(spec).rh, spec.dx);
-      double best = HUGE_VAL, m = 1;
-      for (int rep = 0; rep < reps; ++rep) {
-        sim::Simulation s(spec);
-        while (!s.finished()) s.step();
-        m = link_memory_factor(double(s.cells()) * 2 * 9 * 8);
-        best = std::min(best, stage_sum(s, {"coupling.fixed_links"}) / double(s.steps()));
-      }
-      return std::array<double, 3>{links, best, m};
+      const PerStep b = best_per_step(spec, reps, {"coupling.fixed_links"});
+      return std::array<double, 3>{links, b.seconds, link_memory_factor(b.cells * 2 * 9 * 8)};
     };
     const auto f1 = fixed(1), f2 = fixed(2);
     c.c_fixed = std::max(0.0, (f2[1] - f1[1]) / (f2[0] - f1[0]) / f2[2]);
@@ -171,15 +175,8 @@ CostCoefficients calibrate_cost_model(bool quick) {
           t += e;
         }
       auto spec = scene::parse_scene_text(t, "calibration");
-      double best = HUGE_VAL, n = 0;
-      for (int rep = 0; rep < reps; ++rep) {
-        sim::Simulation s(spec);
-        while (!s.finished()) s.step();
-        n = double(s.grain_count());
-        best = std::min(best, stage_sum(s, {"dem.body_force", "dem.neighbours", "dem.contacts", "dem.integrate"}) /
-                                  double(s.steps()));
-      }
-      return std::pair{n, best};
+      const PerStep b = best_per_step(spec, reps, {"dem.body_force", "dem.neighbours", "dem.contacts", "dem.integrate"});
+      return std::pair{b.grains, b.seconds};
     };
     const auto [n0, t0] = dry(0);
     const auto [n1, t1] = dry(4);

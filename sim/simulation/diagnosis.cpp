@@ -30,21 +30,14 @@ long reported_grain(const std::string& m) {
   return -1;
 }
 
-}  // namespace
-
 // A fluid failure inside the bed: the narrowest fluid gap between the hydraulic disks of the
 // grains around the failed cell. Seen once (critical_velocity.toml at 6.5 cells per D with
 // grains.hydraulic_radius_factor = 1.0: non-positive density in the bed at t = 0.43 s, the same
 // scene at 0.8 stable): pores closed to about a cell leave fluid nodes between two moving
 // bounce-back surfaces, covered and refilled as the grains shift. That this is the mechanism is a
 // hypothesis; the note names the geometry, which is a measurement, and the two knobs.
-std::string Simulation::pore_note() const {
-  auto& I = *impl_;
-  if (!I.fluid || !I.disks) return "";
-  const lbm::GuardReport r = I.fluid->guard();
+std::string pore_note(const lbm::GuardReport& r, const dem::Disks& g, double f, double dx) {
   if (r.ok || r.x < 0) return "";
-  const dem::Disks& g = *I.disks;
-  const double f = spec_.grains.hydraulic_radius_factor, dx = spec_.dx;
   const double cx = (r.x + 0.5) * dx, cy = (r.y + 0.5) * dx;
   std::vector<std::size_t> near;  // hydraulic surface within 2 cells of the failed cell
   for (std::size_t i = 0; i < g.size(); ++i)
@@ -68,6 +61,8 @@ std::string Simulation::pore_note() const {
   return t;
 }
 
+}  // namespace
+
 Simulation::Diagnosis Simulation::diagnose(const std::string& reported) const {
   auto& I = *impl_;
   Diagnosis d{"", reported};
@@ -76,8 +71,10 @@ Simulation::Diagnosis Simulation::diagnose(const std::string& reported) const {
       d.text = fluid + " [reported first as a symptom by the grains: " + reported + "]";
   d.failed_part = is_fluid_report(d.text) ? "fluid" : "grains";
   if (!spec_.has(scene::Effect::Coupling) || !I.disks) return d;
+  // one guard scan (~one LBM step without writes) for the pore and the light-grain reasoning
+  const lbm::GuardReport r = I.fluid ? I.fluid->guard() : lbm::GuardReport{};
   if (!(spec_.grains.density < spec_.fluid.density)) {
-    if (d.failed_part == "fluid") d.text += pore_note();
+    if (d.failed_part == "fluid") d.text += pore_note(r, *I.disks, spec_.grains.hydraulic_radius_factor, spec_.dx);
     return d;
   }
 
@@ -89,8 +86,7 @@ Simulation::Diagnosis Simulation::diagnose(const std::string& reported) const {
   std::vector<std::size_t> ids;
   const long named = reported_grain(d.text);
   if (named >= 0 && std::size_t(named) < g.size()) ids.push_back(std::size_t(named));
-  if (I.fluid) {
-    const lbm::GuardReport r = I.fluid->guard();
+  {
     if (!r.ok && r.x >= 0) {
       const double cx = (r.x + 0.5) * spec_.dx, cy = (r.y + 0.5) * spec_.dx;
       for (std::size_t i = 0; i < g.size(); ++i) {

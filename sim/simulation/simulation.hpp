@@ -90,9 +90,6 @@ class Simulation {
     std::string failed_part, text;
   };
   Diagnosis diagnose(const std::string& reported) const;
-  // A fluid failure in a bed pore: the narrowest hydraulic gap around the failed cell, named with
-  // the two grains and the knobs (empty when the failed cell is not in a pore under 2 cells).
-  std::string pore_note() const;
 
   // Observers (called by app at output cadence).
   const FluidFields& compute_fields();  // derived fields on request only
