@@ -256,6 +256,7 @@ std::vector<Key> build_table() {
       K("coupling", "wall", T::Choice, "", "moving-wall scheme on grain surfaces", JE_FIELD(s.coupling.wall)).def(std::string("bouzidi")).choices({"bouzidi", "simple"}),
       K("coupling", "max_subcycles", T::Integer, "", "cap on DEM sub-steps per LBM step", JE_FIELD(s.coupling.max_subcycles)).def(std::int64_t{2}).range(1, 1000),
       K("coupling", "max_cell_fraction", T::Number, "", "guard: grain displacement per LBM step / dx", JE_FIELD(s.coupling.max_cell_fraction)).def(0.5).range(0, 1, true),
+      K("coupling", "relink_tolerance", T::Number, "", "a moving grain's wall fractions are recomputed once it moved this many cells (0: every step)", JE_FIELD(s.coupling.relink_tolerance)).def(1e-3).range(0, 0.5),
       // [output]
       K("output", "every", T::Number, "s", "output interval (0 = only at the end)", JE_FIELD(s.output.every)).def(0.0).range(0, kInf),
       K("output", "fields", T::Strings, "", "derived fields to compute: speed, pressure, vorticity, shear, ux, uy", JE_FIELD(s.output.fields)).def(std::vector<std::string>{}).check(check_fields),

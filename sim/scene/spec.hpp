@@ -97,6 +97,10 @@ struct CouplingSpec {
   WallScheme wall = WallScheme::Bouzidi;
   int max_subcycles = 2;               // paper: 2
   double max_cell_fraction = 0.5;      // guard: grain displacement per LBM step / dx
+  // A moving grain keeps its links' wall fractions until it has moved this far (cells) since
+  // they were computed (coupling/moving_grains.hpp): the fractions are then off by at most this
+  // much. Larger: fewer re-fractioned grains per step (solid map cheaper), staler walls.
+  double relink_tolerance = 1e-3;
   bool operator==(const CouplingSpec&) const = default;
 };
 

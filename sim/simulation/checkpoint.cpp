@@ -55,7 +55,8 @@ void fingerprint_fields(io::Archive& a, const scene::SceneSpec& s) {
   const auto& c = g.contact;
   a.out(c.kn, c.ks, c.kt, c.eta_n.has_value(), c.eta_n.value_or(0.0), c.restitution, c.friction, c.rolling_friction,
         c.rolling_viscosity);
-  a.out(s.gravity.x, s.gravity.y, s.coupling.wall, s.coupling.max_subcycles, s.coupling.max_cell_fraction);
+  a.out(s.gravity.x, s.gravity.y, s.coupling.wall, s.coupling.max_subcycles, s.coupling.max_cell_fraction,
+        s.coupling.relink_tolerance);
   a.out(s.output.every, s.output.fields, s.output.series, s.output.track);
   a.out(s.onset.threshold, s.onset.stop_at_onset, s.onset.record, s.onset.candidates, s.onset.edge_margin);
   const auto& an = s.analysis;

@@ -90,6 +90,7 @@ struct FluidPart final : FluidBase {
     if (s.has(Effect::Coupling) && moving) {
       coupling::MovingGrainsOptions opt;
       opt.max_cells_per_step = s.coupling.max_cell_fraction;
+      opt.relink_tolerance = s.coupling.relink_tolerance;
       opt.scale = scale;  // the guard's message converts lattice speeds to m/s with it
       for (auto& in : s.inlets) {
         double a = scale.to_lattice_length(in.center - in.width / 2), b = scale.to_lattice_length(in.center + in.width / 2);
