@@ -8,9 +8,11 @@
 #include <cstdlib>
 #include <limits>
 #include <map>
+#include <type_traits>
 
 #include "render/plot.hpp"
 #include "render/ticks.hpp"
+#include "sim/scene/parse.hpp"
 
 namespace je::app {
 
@@ -147,6 +149,29 @@ std::string unit_of(const std::string& key) {
   return "";
 }
 
+bool resolution_ladder(const std::string& metric, units::Ladder* ladder) {
+  units::Ladder l = units::Ladder::OnsetTime;
+  if (metric == "onset.inlet_velocity_m_per_s") l = units::Ladder::CriticalVelocity;
+  else if (metric.rfind("onset.", 0) != 0) return false;
+  if (ladder) *ladder = l;
+  return true;
+}
+
+namespace {
+// Cells per mean grain diameter of one case as it ran: its scene (base + [set] + grid values)
+// through the scene parser, the mean diameter as preflight takes it (the bed file's grains
+// when the scene loads one). NaN when the scene cannot be read now.
+double case_cells_per_mean_diameter(const Study& s, const Case& c) {
+  try {
+    const scene::SceneSpec spec = scene::load_scene(s.base_scene, case_overrides(s, c));
+    const double d = 2 * units::grain_range(spec).rmean;
+    return d > 0 && spec.dx > 0 ? d / spec.dx : kNaN;
+  } catch (const std::exception&) {
+    return kNaN;
+  }
+}
+}  // namespace
+
 std::vector<GroupStats> aggregate(const Study& s, const CsvTable& t) {
   std::vector<int> gcol;
   for (auto& k : s.group_by) gcol.push_back(t.index(k));
@@ -159,7 +184,9 @@ std::vector<GroupStats> aggregate(const Study& s, const CsvTable& t) {
     auto it = std::find_if(groups.begin(), groups.end(), [&](auto& g) { return g.values == key; });
     std::size_t gi = std::size_t(it - groups.begin());
     if (it == groups.end()) {
-      groups.push_back({key, 0, 0, {}, {}});
+      GroupStats g;
+      g.values = key;
+      groups.push_back(std::move(g));
       metric.emplace_back();
       xh.emplace_back();
     }
@@ -174,12 +201,89 @@ std::vector<GroupStats> aggregate(const Study& s, const CsvTable& t) {
     groups[i].metric = mean_sd(metric[i]);
     groups[i].x_over_h = mean_sd(xh[i]);
   }
+  // resolution per group: every case of it (finished or not) through its scene; one scene
+  // parse per case (milliseconds; a study has tens of cases)
+  const int idc = t.index("case_id");
+  if (idc >= 0 && !s.grid.empty()) {
+    std::map<std::string, const Case*> by_id;
+    const std::vector<Case> cases = expand_cases(s);
+    for (auto& c : cases) by_id[c.id] = &c;
+    std::vector<std::vector<double>> cells(groups.size());
+    for (auto& r : t.cells()) {
+      std::vector<std::string> key;
+      for (int c : gcol) key.push_back(c >= 0 ? r[std::size_t(c)] : "");
+      const auto gi = std::size_t(std::find_if(groups.begin(), groups.end(), [&](auto& g) { return g.values == key; }) -
+                                  groups.begin());
+      auto it = by_id.find(r[std::size_t(idc)]);
+      cells[gi].push_back(it == by_id.end() ? kNaN : case_cells_per_mean_diameter(s, *it->second));
+    }
+    for (std::size_t i = 0; i < groups.size(); ++i) {
+      double v = cells[i].empty() ? kNaN : cells[i][0];
+      for (double c : cells[i])
+        if (!(std::abs(c - v) <= 1e-9 * std::abs(v))) v = kNaN;  // unknown or mixed
+      groups[i].cells_per_mean_diameter = v;
+    }
+  }
+  units::Ladder ladder;
+  if (resolution_ladder(s.metric, &ladder))
+    for (auto& g : groups) g.resolution = units::quoted_resolution_error(ladder, g.cells_per_mean_diameter);
   return groups;
 }
 
 // ---------------------------------------------------------------------------------------
 // [SECTION] summary.csv
 // ---------------------------------------------------------------------------------------
+namespace {
+std::string fmt_g(double v, int digits) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  return b;
+}
+std::string fmt3(double v) { return fmt_g(v, 3); }       // a resolution: "13", "4.35"
+std::string fmt_level(double v) { return fmt_g(v, 4); }  // a ladder level as measured_errors lists it: "13.04"
+
+const char* ladder_name(units::Ladder l) {
+  switch (l) {
+    case units::Ladder::OnsetTime: return "onset time";
+    case units::Ladder::CriticalVelocity: return "critical inlet velocity";
+    case units::Ladder::FixedBed: break;
+  }
+  return "fixed-bed loads";
+}
+
+// What the group's quoted resolution error is, in one word, and where it comes from.
+std::string error_kind(const Study& s, const GroupStats& g) {
+  if (!resolution_ladder(s.metric, nullptr)) return "no ladder";
+  if (!std::isfinite(g.cells_per_mean_diameter)) return "unknown resolution";
+  switch (g.resolution.kind) {
+    case units::QuotedResolutionError::Measured: return "measured";
+    case units::QuotedResolutionError::Bound: return "upper bound";
+    case units::QuotedResolutionError::Unmeasured: break;
+  }
+  return "unmeasured";
+}
+
+std::string error_source(const Study& s, const GroupStats& g) {
+  units::Ladder l;
+  if (!resolution_ladder(s.metric, &l)) return "no accuracy ladder measured this metric";
+  if (!std::isfinite(g.cells_per_mean_diameter))
+    return "cells per mean diameter unknown (a case scene unreadable or the group's cases differ)";
+  const auto& q = g.resolution;
+  const std::string ladder = std::string(ladder_name(l)) + " ladder (3 mm beds)";
+  // x/H quotes the onset time's error: the onset ladder found the same first mover at every level
+  const std::string xh = s.metric == "onset.x_over_H" ? "; x/H itself: the same first mover at every level" : "";
+  switch (q.kind) {
+    case units::QuotedResolutionError::Measured:
+      return ladder + " at " + fmt_level(q.level) + " cells per mean diameter against " + fmt_level(q.finest) + xh;
+    case units::QuotedResolutionError::Bound:
+      return ladder + ": at or above its finest level " + fmt_level(q.finest) + "; its error at " + fmt_level(q.level) +
+             " cells per mean diameter" + xh;
+    case units::QuotedResolutionError::Unmeasured: break;
+  }
+  return ladder + ": coarser than any measured level (coarsest " + fmt_level(q.level) + " cells per mean diameter)" + xh;
+}
+}  // namespace
+
 void write_summary_csv(const std::string& path, const Study& s, const std::vector<GroupStats>& groups) {
   std::vector<std::string> head;
   for (auto& k : s.group_by) head.push_back(with_unit(k, k));
@@ -195,6 +299,10 @@ void write_summary_csv(const std::string& path, const Study& s, const std::vecto
     head.push_back("onset.x_over_H mean (-)");
     head.push_back("onset.x_over_H sd (-)");
   }
+  // the resolution of each group and the error the accuracy ladders measured there
+  for (const char* h : {"cells per mean diameter (-)", "resolution error (%)", "resolution error kind (-)",
+                        "resolution error source (-)"})
+    head.push_back(h);
   CsvTable t(head);
   for (auto& g : groups) {
     std::vector<std::string> r = g.values;
@@ -208,6 +316,10 @@ void write_summary_csv(const std::string& path, const Study& s, const std::vecto
       r.push_back(fmt(g.x_over_h.mean));
       r.push_back(fmt(g.x_over_h.sd));
     }
+    r.push_back(fmt(g.cells_per_mean_diameter));
+    r.push_back(fmt(g.resolution.pct));
+    r.push_back(error_kind(s, g));
+    r.push_back(error_source(s, g));
     t.text_row(std::move(r));
   }
   t.save(path);
@@ -280,16 +392,56 @@ std::vector<std::string> other_values(const Axes& a, const std::vector<std::stri
   return o;
 }
 
+// "D = 3 mm" for a grain size on the axis, else the key in words with its value; joined by
+// no-break spaces (U+00A0), so a wrapped note never splits a point's name.
+std::string point_name(const Axes& a, const std::string& value) {
+  const double num = to_number(value);
+  const std::string v = std::isfinite(num) ? render::format_tick(num * a.scale) : value;
+  const std::string u = unit_of(a.key);
+  std::string n = a.key == "grains.mean_diameter" && a.categories.empty()
+                      ? "D = " + v + " mm"
+                      : words_of(a.key) + " " + v + (u.empty() || u == "-" ? "" : " " + pretty_unit(u));
+  for (auto k = n.find(' '); k != std::string::npos; k = n.find(' ', k)) n.replace(k, 1, "\u00a0");
+  return n;
+}
+
+// One entry per distinct (x value, resolution) of the groups with a known resolution, in group
+// order: "D = 3 mm: 13 cells/D, <= 12.7 %" (what(g) gives the text after the cells).
+template <class What>
+std::string per_point_note(const Axes& a, const std::vector<GroupStats>& groups, What what) {
+  std::vector<std::string> seen;
+  std::string note;
+  for (auto& g : groups) {
+    if (!std::isfinite(g.cells_per_mean_diameter)) continue;
+    const std::string e = point_name(a, g.values[std::size_t(a.x)]) + ": " + fmt3(g.cells_per_mean_diameter) +
+                          " cells/D, " + what(g);
+    if (std::find(seen.begin(), seen.end(), e) != seen.end()) continue;
+    seen.push_back(e);
+    note += (note.empty() ? "" : "; ") + e;
+  }
+  return note;
+}
+
+bool any_resolution(const std::vector<GroupStats>& groups) {
+  return std::any_of(groups.begin(), groups.end(), [](auto& g) { return std::isfinite(g.cells_per_mean_diameter); });
+}
+
 render::Figure critical_velocity_figure(const Study& s, const Axes& a, const std::vector<GroupStats>& groups) {
   render::Plot p;
   // title and labels from the metric's name and unit; the paper's figure named only when it is
   // the paper's quantity
+  units::Ladder ladder = units::Ladder::OnsetTime;
+  const bool with_resolution = resolution_ladder(s.metric, &ladder) && any_resolution(groups);
   p.title = capitalised(words_of(s.metric)) + " vs " + words_of(a.key) + ": mean \u00b1 1 sd over seeds" +
+            (with_resolution ? ", \u00b1 resolution error" : "") +
             (s.metric == "onset.inlet_velocity_m_per_s" && a.key == "grains.mean_diameter" ? " (cf. paper Fig. 11)" : "");
   p.xlabel = a.label;
   p.ylabel = label_of(s.metric);
   p.categories = a.categories;
-  p.dodge_px = 12;  // groups at the same x side by side, not on top of each other
+  // groups at the same x side by side, not on top of each other (wider: the outer bars' 18 px caps)
+  p.dodge_px = with_resolution ? 20 : 12;
+  bool bound = false, unmeasured = false;
+  double finest = kNaN;  // the ladder's reference level, for the note
   std::vector<std::vector<std::string>> keys;
   for (auto& g : groups) {
     if (g.metric.n == 0) continue;
@@ -309,24 +461,48 @@ render::Figure critical_velocity_figure(const Study& s, const Axes& a, const std
     ps.x.push_back(x_of(a, g.values[std::size_t(a.x)]));
     ps.y.push_back(g.metric.mean);
     ps.yerr.push_back(std::isfinite(g.metric.sd) ? g.metric.sd : 0.0);
+    if (with_resolution) {  // +- the quoted error x the mean; a bound dashed, unmeasured open
+      const auto& q = g.resolution;
+      const bool known = std::isfinite(g.cells_per_mean_diameter);
+      ps.yerr_outer.push_back(known && std::isfinite(q.pct) ? q.pct / 100 * std::abs(g.metric.mean) : kNaN);
+      ps.outer_dashed.push_back(known && q.kind == units::QuotedResolutionError::Bound);
+      ps.hollow.push_back(known && q.kind == units::QuotedResolutionError::Unmeasured);
+      bound = bound || ps.outer_dashed.back();
+      unmeasured = unmeasured || ps.hollow.back();
+      finest = q.finest;
+    }
   }
   for (auto& ps : p.series) {  // lines drawn in x order
     std::vector<std::size_t> o(ps.x.size());
     for (std::size_t i = 0; i < o.size(); ++i) o[i] = i;
     std::sort(o.begin(), o.end(), [&](auto i, auto j) { return ps.x[i] < ps.x[j]; });
-    auto perm = [&](std::vector<double>& v) {
-      std::vector<double> w;
+    auto perm = [&](auto& v) {
+      if (v.empty()) return;
+      std::remove_reference_t<decltype(v)> w;
       for (auto i : o) w.push_back(v[i]);
       v = w;
     };
-    perm(ps.x); perm(ps.y); perm(ps.yerr);
+    perm(ps.x); perm(ps.y); perm(ps.yerr); perm(ps.yerr_outer); perm(ps.outer_dashed); perm(ps.hollow);
+  }
+  if (with_resolution) {
+    const std::string what = ladder_name(ladder);
+    std::string key = "Thin dark bars: \u00b1 1 sd over seeds. Wide light bars: \u00b1 the resolution error of the " +
+                      what + " \u00d7 the mean, as the accuracy ladder (3 mm beds) measured it at the nearest level "
+                      "at or below the point's cells per mean diameter D";
+    if (bound) key += "; dashed: only an upper bound (at or above the ladder's finest level, " + fmt_level(finest) + " cells/D)";
+    if (unmeasured) key += "; open marker: unmeasured (coarser than any measured level)";
+    p.notes.push_back(key + ".");
+    p.notes.push_back(per_point_note(a, groups, [](const GroupStats& g) {
+      return units::quoted_error_text(g.resolution);
+    }));
   }
   render::Figure f;
   f.panels.push_back(p);
   return f;
 }
 
-render::Figure onset_locations_figure(const Study& s, const Axes& a, const CsvTable& t) {
+render::Figure onset_locations_figure(const Study& s, const Axes& a, const CsvTable& t,
+                                      const std::vector<GroupStats>& groups) {
   render::Plot p;
   p.title = "Initial position of the first displaced grain, each case" +
             std::string(a.key == "grains.mean_diameter" ? " (cf. paper Fig. 10)" : "");
@@ -393,6 +569,19 @@ render::Figure onset_locations_figure(const Study& s, const Axes& a, const CsvTa
     for (double x : ps.x) xmax = std::max(xmax, std::fabs(x) * 1.1);
   p.xmin = -xmax;
   p.xmax = xmax;
+  if (any_resolution(groups)) {
+    // x/H has no resolution error of its own: the onset ladder found the same first mover at
+    // every level (measured_errors.cpp); the onset time's error is what was measured
+    p.notes.push_back(per_point_note(a, groups, [](const GroupStats& g) {
+      return "onset time error " +
+             units::quoted_error_text(units::quoted_resolution_error(units::Ladder::OnsetTime, g.cells_per_mean_diameter));
+    }));
+    const auto ends = units::quoted_resolution_error(units::Ladder::OnsetTime, 0);  // coarsest level, finest
+    p.notes.push_back("Onset-time resolution error from the accuracy ladder (3 mm bed) at the nearest level at or "
+                      "below the size's cells per mean diameter D (<=: at or above its finest level); that ladder "
+                      "found the same first mover at every level from " + fmt_level(ends.level) + " to " +
+                      fmt_level(ends.finest) + " cells/D, so x/H has no measured resolution error.");
+  }
   render::Figure f;
   f.panels.push_back(p);
   return f;
@@ -430,7 +619,7 @@ std::vector<std::pair<std::string, render::Figure>> study_figures(const Study& s
   if (s.group_by.empty() || groups.empty()) return {};
   Axes a = pick_axes(s, groups);
   return {{"critical_velocity.png", critical_velocity_figure(s, a, groups)},
-          {"onset_locations.png", onset_locations_figure(s, a, results)}};
+          {"onset_locations.png", onset_locations_figure(s, a, results, groups)}};
 }
 
 }  // namespace je::app

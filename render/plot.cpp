@@ -60,6 +60,41 @@ void dashed(ImDrawList* dl, const std::vector<ImVec2>& pts, ImU32 c, float thick
   }
 }
 
+// The colour `rgb` mixed with white: weight 1 keeps it, 0 gives white.
+ImU32 lighter(std::uint32_t rgb, float keep) {
+  auto mix = [&](int shift) { return static_cast<int>(std::lround(255 - keep * (255 - ((rgb >> shift) & 255)))); };
+  return IM_COL32(mix(16), mix(8), mix(0), 255);
+}
+
+// An open marker: the outline of the filled shape on white (the point stays findable on lines).
+void hollow_marker(ImDrawList* dl, PlotSeries::Marker m, ImVec2 p, ImU32 c) {
+  const float r = kMarker, t = 1.8f;
+  const ImU32 w = IM_COL32(255, 255, 255, 255);
+  switch (m) {
+    case PlotSeries::Square:
+      dl->AddRectFilled(ImVec2(p.x - r, p.y - r), ImVec2(p.x + r, p.y + r), w);
+      dl->AddRect(ImVec2(p.x - r, p.y - r), ImVec2(p.x + r, p.y + r), c, 0, 0, t);
+      break;
+    case PlotSeries::Triangle: {
+      const ImVec2 a(p.x, p.y - 1.2f * r), b(p.x - 1.1f * r, p.y + 0.8f * r), d(p.x + 1.1f * r, p.y + 0.8f * r);
+      dl->AddTriangleFilled(a, b, d, w);
+      dl->AddTriangle(a, b, d, c, t);
+      break;
+    }
+    case PlotSeries::Circle:
+    case PlotSeries::Cross:  // a cross is open already: drawn as a ring
+      dl->AddCircleFilled(p, r, w, 16);
+      dl->AddCircle(p, r, c, 16, t);
+      break;
+    case PlotSeries::Diamond: {
+      const ImVec2 a(p.x, p.y - 1.3f * r), b(p.x + r, p.y), d(p.x, p.y + 1.3f * r), e(p.x - r, p.y);
+      dl->AddQuadFilled(a, b, d, e, w);
+      dl->AddQuad(a, b, d, e, c, t);
+      break;
+    }
+  }
+}
+
 void marker(ImDrawList* dl, PlotSeries::Marker m, ImVec2 p, ImU32 c) {
   const float r = kMarker;
   switch (m) {
@@ -163,18 +198,30 @@ void draw_panel(ImDrawList* dl, const Plot& p, const PanelPlan& P, float screen_
     if (s.style == PlotSeries::Line || s.style == PlotSeries::LineMarkers)
       if (pts.size() >= 2) dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), c, 0, 2.0f);
     if (s.style == PlotSeries::Dashed) dashed(dl, pts, c, 2.0f);
-    if (!s.yerr.empty() && !horiz)
+    // Error bars of +- err per point, `w` px wide with caps `cap` px each side (dashed: the
+    // bar, not its caps): the outer bar first (behind), 6 px in the series colour at 40 %, then
+    // the inner one, 1.5 px in the series colour.
+    auto error_bars = [&](const std::vector<double>& err, const std::vector<bool>& dash, ImU32 bc, float w, float cap,
+                          float cap_w) {
+      if (err.empty() || horiz) return;
       for (std::size_t k = 0; k < idx.size(); ++k) {
-        const double e = std::abs(s.yerr[idx[k]]), y = s.y[idx[k]];
+        const double e = std::abs(err[idx[k]]), y = s.y[idx[k]];
         if (!std::isfinite(e) || e == 0) continue;
         const float ya = g.to_px_y(g.logy && y - e <= 0 ? g.y0 : y - e) + sy, yb = g.to_px_y(y + e) + sy;
         const float x = pts[k].x;
-        dl->AddLine(ImVec2(x, ya), ImVec2(x, yb), c, 1.5f);
-        dl->AddLine(ImVec2(x - 4, ya), ImVec2(x + 4, ya), c, 1.5f);
-        dl->AddLine(ImVec2(x - 4, yb), ImVec2(x + 4, yb), c, 1.5f);
+        if (!dash.empty() && dash[idx[k]]) dashed(dl, {ImVec2(x, ya), ImVec2(x, yb)}, bc, w);
+        else dl->AddLine(ImVec2(x, ya), ImVec2(x, yb), bc, w);
+        dl->AddLine(ImVec2(x - cap, ya), ImVec2(x + cap, ya), bc, cap_w);
+        dl->AddLine(ImVec2(x - cap, yb), ImVec2(x + cap, yb), bc, cap_w);
       }
+    };
+    error_bars(s.yerr_outer, s.outer_dashed, lighter(s.rgb, 0.4f), 6.0f, 9.0f, 2.5f);
+    error_bars(s.yerr, {}, c, 1.5f, 4.0f, 1.5f);
     if (s.style == PlotSeries::Markers || s.style == PlotSeries::LineMarkers)
-      for (const ImVec2& q : pts) marker(dl, s.marker, q, c);
+      for (std::size_t k = 0; k < pts.size(); ++k) {
+        if (!s.hollow.empty() && s.hollow[idx[k]]) hollow_marker(dl, s.marker, pts[k], c);
+        else marker(dl, s.marker, pts[k], c);
+      }
   }
   for (auto [x, y] : p.circles)
     if (std::isfinite(x) && std::isfinite(y) && (!g.logx || x > 0) && (!g.logy || y > 0))

@@ -4,7 +4,8 @@
 // several units uses several panels. Shapes needed for the paper's
 // Figures 3-11: log-log centreline decay against analytic laws, profiles at several
 // heights, normalised collapse, two stacked panels sharing the width (Fig. 8/9), scatter
-// with error bars (Fig. 11), and bars for the per-stage time breakdown.
+// with error bars (Fig. 11; a second, outer bar per point for a resolution error, caption
+// notes), and bars for the per-stage time breakdown.
 // Cost: a few ms per figure (dominated by PNG encoding).
 #include <cmath>
 #include <cstdint>
@@ -26,6 +27,13 @@ struct PlotSeries {
   Style style = Line;
   std::uint32_t rgb = 0x1f77b4;     // 0xRRGGBB
   Marker marker = Circle;
+  // A second error bar per point (empty or one per point, +- half-length; NaN or 0: none),
+  // drawn behind yerr, wider and lighter with wide caps: e.g. a resolution error around a
+  // scatter over seeds. outer_dashed (empty or one per point): that point's outer bar dashed
+  // (e.g. only an upper bound). hollow (empty or one per point): that point's marker open.
+  // Last, so positional initialisers {name, x, y, yerr, style, rgb, marker} keep their meaning.
+  std::vector<double> yerr_outer;
+  std::vector<bool> outer_dashed, hollow;
 };
 
 struct Plot {
@@ -37,6 +45,7 @@ struct Plot {
   std::vector<double> vlines;                       // reference lines x = const (e.g. +-H)
   std::vector<std::pair<double, double>> circles;   // marked points: red circles at (x, y)
   std::vector<std::string> categories;              // non-empty: x tick k is categories[k]
+  std::vector<std::string> notes;  // caption lines under the x label (and a legend below it), wrapped
   bool legend = true;
   // Bars drawn horizontally: categories[k] labels row k (top to bottom), the bar's value runs
   // along x (long category names stay legible, as in the per-stage time breakdown).
@@ -67,7 +76,7 @@ struct PanelGeometry {
 // enters an axes box. Margins follow the text (tick label widths, wrapped titles), ticks are
 // thinned until their labels fit, a legend too large for its axes goes below them.
 struct TextBox {
-  enum Kind { Title, XLabel, YLabel, XTick, YTick, Legend };
+  enum Kind { Title, XLabel, YLabel, XTick, YTick, Legend, Note };
   PixelRect box;
   std::string text;
   Kind kind = Title;

@@ -47,6 +47,11 @@ void check_plot(const Plot& p) {
       throw InputError("plot", p.title + "/" + s.name, "series x and y have different lengths");
     if (!s.yerr.empty() && s.yerr.size() != s.y.size())
       throw InputError("plot", p.title + "/" + s.name, "yerr must be empty or one per point");
+    if (!s.yerr_outer.empty() && s.yerr_outer.size() != s.y.size())
+      throw InputError("plot", p.title + "/" + s.name, "yerr_outer must be empty or one per point");
+    if ((!s.outer_dashed.empty() && s.outer_dashed.size() != s.y.size()) ||
+        (!s.hollow.empty() && s.hollow.size() != s.y.size()))
+      throw InputError("plot", p.title + "/" + s.name, "outer_dashed and hollow must be empty or one per point");
   }
   if ((p.logx && std::isfinite(p.xmin) && !(p.xmin > 0)) || (p.logy && std::isfinite(p.ymin) && !(p.ymin > 0)))
     throw InputError("plot", p.title, "log axis needs a positive minimum");
@@ -101,7 +106,9 @@ PanelPlan plan_panel(const Plot& p, PixelRect box, float min_left = 0, float min
   for (const PlotSeries& s : p.series) {
     bars |= s.style == PlotSeries::Bars;
     for (std::size_t k = 0; k < s.x.size(); ++k) {
-      const double x = s.x[k], y = s.y[k], e = s.yerr.empty() ? 0 : std::abs(s.yerr[k]);
+      const double x = s.x[k], y = s.y[k];
+      double e = s.yerr.empty() ? 0 : std::abs(s.yerr[k]);
+      if (!s.yerr_outer.empty() && std::isfinite(s.yerr_outer[k])) e = std::max(e, std::abs(s.yerr_outer[k]));
       if (!std::isfinite(x) || !std::isfinite(y) || (g.logx && x <= 0)) continue;
       if (horiz) {
         rx.add(y);
@@ -138,6 +145,11 @@ PanelPlan plan_panel(const Plot& p, PixelRect box, float min_left = 0, float min
   const std::vector<std::string> title = p.title.empty() ? std::vector<std::string>{} : wrap(tfont, p.title, box.w - 24);
   const float top = std::ceil(8 + title.size() * (tfs + 3) + (title.empty() ? 4 : 8));
   float bottom = std::ceil(kGap + fs + (p.xlabel.empty() ? 0 : 6 + fs) + 10);
+  std::vector<std::string> notes;  // caption lines, wrapped to the figure's width
+  for (const std::string& n : p.notes)
+    for (std::string& l : wrap(font, n, box.w - 24)) notes.push_back(std::move(l));
+  const float notes_h = notes.empty() ? 0 : std::ceil(notes.size() * (fs + 3) + 4);
+  bottom += notes_h;
   for (const PlotSeries& s : p.series)
     if (!s.name.empty()) P.named.push_back(&s);
   P.legend_row = fs + 5;
@@ -238,6 +250,10 @@ PanelPlan plan_panel(const Plot& p, PixelRect box, float min_left = 0, float min
     const float x = std::clamp(std::round(a.x + a.w / 2 - w / 2), box.x + 4, box.x + box.w - 4 - w);
     place(ImVec2(x, a.y + a.h + kGap + fs + 6), p.xlabel, TextBox::XLabel);
   }
+  // caption notes: left-aligned under the x label, above a legend placed below the axes
+  for (std::size_t k = 0; k < notes.size(); ++k)
+    place(ImVec2(box.x + 12, a.y + a.h + kGap + fs + (p.xlabel.empty() ? 0 : 6 + fs) + 8 + k * (fs + 3)), notes[k],
+          TextBox::Note);
   if (!p.ylabel.empty()) {
     const ImVec2 sz = text_size(font, p.ylabel);  // drawn rotated: w <-> h
     const ImVec2 c(box.x + 10 + fs / 2, a.y + a.h / 2);
@@ -247,7 +263,7 @@ PanelPlan plan_panel(const Plot& p, PixelRect box, float min_left = 0, float min
   }
   if (P.legend) {
     if (legend_below) {
-      const float y = a.y + a.h + kGap + fs + (p.xlabel.empty() ? 0 : 6 + fs) + 10;
+      const float y = a.y + a.h + kGap + fs + (p.xlabel.empty() ? 0 : 6 + fs) + 10 + notes_h;
       P.legend_pos = ImVec2(std::round(std::max(box.x + 4, a.x + a.w / 2 - P.legend_w / 2)), y);
     } else {
       // inside the box, in the corner that covers the fewest data points (points and
@@ -267,10 +283,11 @@ PanelPlan plan_panel(const Plot& p, PixelRect box, float min_left = 0, float min
           if (!std::isfinite(x) || !std::isfinite(y) || (g.logx && x <= 0) || (g.logy && y <= 0)) continue;
           const float px = g.to_px_x(x);
           count_at(px, g.to_px_y(y));
-          if (k < s.yerr.size() && std::isfinite(s.yerr[k]) && s.yerr[k] > 0) {
-            if (!g.logy || y - s.yerr[k] > 0) count_at(px, g.to_px_y(y - s.yerr[k]));
-            count_at(px, g.to_px_y(y + s.yerr[k]));
-          }
+          for (const std::vector<double>* err : {&s.yerr, &s.yerr_outer})
+            if (k < err->size() && std::isfinite((*err)[k]) && (*err)[k] > 0) {
+              if (!g.logy || y - (*err)[k] > 0) count_at(px, g.to_px_y(y - (*err)[k]));
+              count_at(px, g.to_px_y(y + (*err)[k]));
+            }
         }
       int best = 0;
       for (int k = 1; k < 4; ++k)

@@ -56,27 +56,73 @@ const std::vector<MeasuredResolutionError>& measured_resolution_errors() {
   return rows;
 }
 
+namespace {
+// The ladder's column in measured_resolution_errors() and its reference (finest) level.
+struct LadderColumn {
+  double MeasuredResolutionError::*pct;
+  double finest;
+};
+LadderColumn column(Ladder l) {
+  switch (l) {
+    case Ladder::OnsetTime: return {&MeasuredResolutionError::onset_time_pct, kOnsetFinest};
+    case Ladder::CriticalVelocity: return {&MeasuredResolutionError::critical_velocity_pct, kCriticalFinest};
+    case Ladder::FixedBed: break;
+  }
+  return {&MeasuredResolutionError::fixed_bed_pct, kFixedFinest};
+}
+// Levels are labelled to 3 significant figures (8.7 cells is 8.696 at dx = 0.23 mm for 2 mm
+// grains): within this factor a resolution counts as at the level.
+constexpr double kLevelTolerance = 1.005;
+}  // namespace
+
+QuotedResolutionError quoted_resolution_error(Ladder ladder, double cells) {
+  const LadderColumn c = column(ladder);
+  QuotedResolutionError q;
+  q.finest = c.finest;
+  // the nearest level at or below `cells` with a value of this ladder, and its coarsest level
+  const MeasuredResolutionError *at = nullptr, *coarsest = nullptr;
+  for (auto& r : measured_resolution_errors()) {
+    if (!std::isfinite(r.*c.pct)) continue;
+    if (!coarsest || r.cells_per_mean_diameter < coarsest->cells_per_mean_diameter) coarsest = &r;
+    if (r.cells_per_mean_diameter <= cells * kLevelTolerance &&
+        (!at || r.cells_per_mean_diameter > at->cells_per_mean_diameter))
+      at = &r;
+  }
+  const MeasuredResolutionError* used = at ? at : coarsest;
+  if (used) {
+    q.level = used->cells_per_mean_diameter;
+    q.level_pct = used->*c.pct;
+  }
+  if (!at) return q;  // Unmeasured (also for a NaN resolution)
+  q.pct = q.level_pct;
+  q.kind = cells * kLevelTolerance >= c.finest ? QuotedResolutionError::Bound : QuotedResolutionError::Measured;
+  return q;
+}
+
+std::string quoted_error_text(const QuotedResolutionError& q) {
+  switch (q.kind) {
+    case QuotedResolutionError::Measured: return fmt(q.pct, 3) + " %";
+    case QuotedResolutionError::Bound: return "<= " + fmt(q.pct, 3) + " %";
+    case QuotedResolutionError::Unmeasured: break;
+  }
+  return "unmeasured (coarser than any measured level)";
+}
+
 std::string measured_error_text(double cells, bool moving_grains) {
-  const auto& rows = measured_resolution_errors();
-  // the nearest level at or below `cells` with a value of this metric, else the coarsest with one
-  auto pick = [&](double MeasuredResolutionError::*m, bool& below) -> const MeasuredResolutionError* {
-    const MeasuredResolutionError *at = nullptr, *coarsest = nullptr;
-    for (auto& r : rows) {
-      if (!std::isfinite(r.*m)) continue;
-      if (!coarsest || r.cells_per_mean_diameter < coarsest->cells_per_mean_diameter) coarsest = &r;
-      if (r.cells_per_mean_diameter <= cells * (1 + 1e-9) &&
-          (!at || r.cells_per_mean_diameter > at->cells_per_mean_diameter))
-        at = &r;
+  auto one = [&](Ladder l, const char* what) {
+    const QuotedResolutionError q = quoted_resolution_error(l, cells);
+    if (!std::isfinite(q.level)) return std::string();  // this ladder has no level at all
+    const std::string against = " (against " + fmt(q.finest, 3) + ")";
+    switch (q.kind) {
+      case QuotedResolutionError::Measured:
+        return std::string(what) + " " + fmt(q.pct, 2) + " % at " + fmt(q.level, 3) + " cells" + against;
+      case QuotedResolutionError::Bound:  // at or above the reference level: the next coarser level bounds it
+        return std::string(what) + " <= " + fmt(q.pct, 2) + " % (its error at " + fmt(q.level, 3) +
+               " cells; this resolution is at or above the ladder's finest level, " + fmt(q.finest, 3) + ")";
+      case QuotedResolutionError::Unmeasured: break;
     }
-    below = !at;
-    return at ? at : coarsest;
-  };
-  auto one = [&](double MeasuredResolutionError::*m, const char* what, double finest) {
-    bool below = false;
-    const auto* r = pick(m, below);
-    if (!r) return std::string();
-    return std::string(what) + " " + fmt(r->*m, 2) + " %" + (below ? " or more" : "") + " at " +
-           fmt(r->cells_per_mean_diameter, 3) + " cells (against " + fmt(finest, 3) + ")";
+    // below the coarsest level: that level's error as a lower bound
+    return std::string(what) + " " + fmt(q.level_pct, 2) + " % or more at " + fmt(q.level, 3) + " cells" + against;
   };
   std::string parts;
   auto join = [&](std::string x) {
@@ -84,11 +130,10 @@ std::string measured_error_text(double cells, bool moving_grains) {
     parts += (parts.empty() ? "" : "; ") + x;
   };
   if (moving_grains) {
-    join(one(&MeasuredResolutionError::onset_time_pct, "onset time", kOnsetFinest));
-    join(one(&MeasuredResolutionError::critical_velocity_pct, "critical inlet velocity", kCriticalFinest));
+    join(one(Ladder::OnsetTime, "onset time"));
+    join(one(Ladder::CriticalVelocity, "critical inlet velocity"));
   }
-  join(one(&MeasuredResolutionError::fixed_bed_pct, "wall shear, pressure and grain loads of a fixed bed",
-           kFixedFinest));
+  join(one(Ladder::FixedBed, "wall shear, pressure and grain loads of a fixed bed"));
   if (parts.empty()) return "no error has been measured at this resolution";
   return "at " + fmt(cells, 3) + " cells per mean grain diameter the accuracy ladders (docs/tradeoff.md, " +
          "3 mm beds, 2026-12-16) measured errors against their finest level of: " + parts;

@@ -10,6 +10,7 @@
 // (m* = m_min/2); DEM step dt_dem = t_c / dt_safety (default 50 steps per contact);
 // sub-cycles n = floor(dt_lbm / dt_dem) + 1 (Feng, Han & Owen 2007), capped by
 // coupling.max_subcycles. Table 1 of the paper gives tau = 0.565 and n = 2.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -117,9 +118,30 @@ struct MeasuredResolutionError {
 const std::vector<MeasuredResolutionError>& measured_resolution_errors();
 // The sentence a resolution warning or note quotes: the errors of the nearest measured level at
 // or below `cells_per_mean_diameter` (the error there bounds the error here where the ladder
-// converges), or, below the coarsest level, that level's errors as a lower bound. moving_grains:
+// converges; at or above a ladder's finest level, "<= " that figure), or, below the coarsest
+// level, that level's errors as a lower bound (picked by quoted_resolution_error). moving_grains:
 // quote the onset figures (a coupled bed), otherwise the fixed bed's.
 std::string measured_error_text(double cells_per_mean_diameter, bool moving_grains);
+
+// The one picker both measured_error_text and the study figures use (issue 15): the error of one
+// ladder to quote at `cells_per_mean_diameter`. Measured: the nearest level at or below it;
+// Bound: at or above the ladder's finest level (its reference, error 0 by construction), whose
+// error is at most that of the finest level below it where the ladder converges, quoted as
+// "<= "; Unmeasured: coarser than every level of the ladder (no figure to quote; level and
+// level_pct then name the coarsest level, whose error a coarser run likely exceeds). Levels are
+// labelled to 3 significant figures, so a resolution within 0.5 % of a level counts as at it.
+enum class Ladder { OnsetTime, CriticalVelocity, FixedBed };
+struct QuotedResolutionError {
+  enum Kind { Measured, Bound, Unmeasured };
+  Kind kind = Unmeasured;
+  double pct = std::numeric_limits<double>::quiet_NaN();        // to quote (%); NaN when Unmeasured
+  double level = std::numeric_limits<double>::quiet_NaN();      // cells per mean diameter of the level used
+  double level_pct = std::numeric_limits<double>::quiet_NaN();  // the ladder's error at `level` (%)
+  double finest = std::numeric_limits<double>::quiet_NaN();     // the ladder's reference level
+};
+QuotedResolutionError quoted_resolution_error(Ladder ladder, double cells_per_mean_diameter);
+// "2.4 %", "<= 12.7 %", "unmeasured (coarser than any measured level)"
+std::string quoted_error_text(const QuotedResolutionError& q);
 
 // Refuses (InputError, key domain.dx) a run whose estimated memory exceeds `available_bytes`,
 // naming both and the cell size that would fit. available_bytes <= 0: unknown, nothing checked.

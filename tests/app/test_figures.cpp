@@ -120,3 +120,68 @@ TEST_CASE("study figures: titles and labels from the metric in words, dodged gro
   CHECK(other[0].second.panels[0].title.find("Onset time") == 0);
   CHECK(other[0].second.panels[0].title.find("Fig. 11") == std::string::npos);
 }
+
+TEST_CASE("study figures carry the resolution error per point: outer bars, bounds dashed, unmeasured open, notes (issue 15)", "[unit]") {
+  // 1, 2 and 3 mm grains at dx = 0.23 mm on the shipped reduced onset scene (4.35, 8.70 and
+  // 13.04 cells per mean diameter), two viscosities, two seeds; results made up, nothing run
+  const std::string text =
+      "[study]\nname = \"r\"\nbase = \"../scenes/erosion_onset.toml\"\nmetric = \"onset.inlet_velocity_m_per_s\"\n"
+      "group_by = [\"grains.mean_diameter\", \"fluid.viscosity\"]\n\n[grid]\n"
+      "\"grains.mean_diameter\" = [1e-3, 2e-3, 3e-3]\n\"fluid.viscosity\" = [4e-5, 5e-5]\n\"scene.seed\" = [1, 2]\n\n"
+      "[set]\n\"domain.dx\" = 2.3e-4\n";
+  const app::Study s = app::parse_study_text(text, "r.toml", std::string(JE_SOURCE_DIR) + "/assets/studies", true);
+  app::CsvTable t({"case_id", "grains.mean_diameter", "fluid.viscosity", "scene.seed", "status",
+                   "onset.inlet_velocity_m_per_s", "onset.x_over_H"});
+  for (auto& c : app::expand_cases(s)) {
+    const double d = std::stod(c.values[0]), seed = std::stod(c.values[2]);
+    t.text_row({c.id, c.values[0], c.values[1], c.values[2], "ok", std::to_string(0.3 + 40 * d + 0.01 * seed),
+                std::to_string(0.1 * seed - 0.15)});
+  }
+  const auto groups = app::aggregate(s, t);
+  const auto figs = app::study_figures(s, t, groups);
+  REQUIRE(figs.size() == 2);
+  for (auto& [name, f] : figs) {
+    INFO(name);
+    CHECK(violations(name, f) == 0);  // the notes too: inside the figure, overlapping nothing
+    REQUIRE(f.panels[0].notes.size() == 2);
+  }
+  const auto& cv = figs[0].second.panels[0];
+  REQUIRE(cv.series.size() == 2);
+  for (auto& ser : cv.series) {
+    REQUIRE(ser.yerr_outer.size() == 3);  // x order: 1, 2, 3 mm
+    REQUIRE(ser.hollow.size() == 3);
+    REQUIRE(ser.outer_dashed.size() == 3);
+    // 1 mm: coarser than the critical ladder's coarsest level: open marker, no outer bar
+    CHECK(ser.hollow[0]);
+    CHECK(std::isnan(ser.yerr_outer[0]));
+    // 2 mm: measured; the outer bar is +- error % x mean
+    const auto q2 = units::quoted_resolution_error(units::Ladder::CriticalVelocity, 2e-3 / 2.3e-4);
+    CHECK_FALSE(ser.hollow[1]);
+    CHECK_FALSE(ser.outer_dashed[1]);
+    CHECK(ser.yerr_outer[1] == Approx(q2.pct / 100 * ser.y[1]));
+    CHECK(ser.yerr_outer[1] > ser.yerr[1]);  // wider than the seed scatter here: both visible
+    // 3 mm: at the ladder's finest level: an upper bound, dashed
+    CHECK(ser.outer_dashed[2]);
+    CHECK(ser.yerr_outer[2] > 0);
+  }
+  CHECK(cv.notes[0].find("1 sd over seeds") != std::string::npos);
+  CHECK(cv.notes[0].find("dashed: only an upper bound") != std::string::npos);
+  CHECK(cv.notes[0].find("open marker: unmeasured") != std::string::npos);
+  CHECK(cv.notes[1].find("D\u00a0=\u00a03\u00a0mm: 13 cells/D, <= ") != std::string::npos);  // no-break spaces
+  const auto& ol = figs[1].second.panels[0];
+  CHECK(ol.notes[0].find("D\u00a0=\u00a01\u00a0mm: 4.35 cells/D, onset time error ") != std::string::npos);
+  CHECK(ol.notes[1].find("x/H has no measured resolution error") != std::string::npos);
+  // without known resolutions (a table of no study's cases) the figures stay as before
+  app::Study bare = s;
+  bare.base_scene = "";
+  const auto plain = app::study_figures(bare, t, app::aggregate(bare, t));
+  CHECK(plain[0].second.panels[0].notes.empty());
+  CHECK(plain[0].second.panels[0].series[0].yerr_outer.empty());
+  CHECK(plain[1].second.panels[0].notes.empty());
+  // and both draw (OSMesa): set JE_KEEP_FIGURES=DIR to keep the PNGs for a look
+  const char* keep = std::getenv("JE_KEEP_FIGURES");
+  for (auto& [name, f] : figs) {
+    CHECK(render::render_figure(f).w == f.w);
+    if (keep) render::save_figure(f, std::string(keep) + "/" + name);
+  }
+}

@@ -256,6 +256,94 @@ TEST_CASE("sample statistics and tolerant readers", "[unit]") {
   fs::remove_all(d);
 }
 
+namespace {
+// A study of 1, 2 and 3 mm grains at the paper's cell size (dx = 0.23 mm: 4.35, 8.70 and 13.04
+// cells per mean diameter) on the shipped reduced onset scene, and its results.csv as the sweep
+// writes it, without running anything: every case ok, metric 0.4 m/s + 10 D + 0.01 seed.
+Study resolution_study(const std::string& metric) {
+  const std::string text = "[study]\nname = \"r\"\nbase = \"../scenes/erosion_onset.toml\"\nmetric = \"" + metric +
+                           "\"\ngroup_by = [\"grains.mean_diameter\"]\n\n[grid]\n"
+                           "\"grains.mean_diameter\" = [1e-3, 2e-3, 3e-3]\n\"scene.seed\" = [1, 2]\n\n"
+                           "[set]\n\"domain.dx\" = 2.3e-4\n";
+  return parse_study_text(text, "r.toml", kStudies, true);
+}
+CsvTable synthetic_results(const Study& s) {
+  CsvTable t(result_columns(s));
+  for (auto& c : expand_cases(s)) {
+    std::vector<std::string> row;
+    const double d = std::stod(c.values[0]), seed = std::stod(c.values[1]);
+    for (auto& col : t.columns()) {
+      auto ax = std::find_if(s.grid.begin(), s.grid.end(), [&](auto& a) { return a.key == col; });
+      if (col == "case_id") row.push_back(c.id);
+      else if (ax != s.grid.end()) row.push_back(grid_value_label(c.values[std::size_t(ax - s.grid.begin())]));
+      else if (col == "status") row.push_back("ok");
+      else if (col == "exit_code") row.push_back("0");
+      else if (col == s.metric) row.push_back(std::to_string(0.4 + 10 * d + 0.01 * seed));
+      else row.push_back("nan");
+    }
+    t.text_row(std::move(row));
+  }
+  return t;
+}
+}  // namespace
+
+TEST_CASE("summary.csv: cells per mean diameter and the resolution error of each group (issue 15)", "[unit]") {
+  using Q = je::units::QuotedResolutionError;
+  const Study s = resolution_study("onset.inlet_velocity_m_per_s");
+  CsvTable results = synthetic_results(s);
+  // a row of an older study (no case of this one): its group's resolution is unknown
+  std::vector<std::string> stray(results.columns().size(), "nan");
+  stray[std::size_t(results.index("case_id"))] = "c999_old";
+  stray[std::size_t(results.index("grains.mean_diameter"))] = "0.005";
+  stray[std::size_t(results.index("status"))] = "ok";
+  results.text_row(stray);
+  const auto groups = aggregate(s, results);
+  REQUIRE(groups.size() == 4);
+  fs::path d = fresh_dir("resolution");
+  write_summary_csv((d / "summary.csv").string(), s, groups);
+  CsvTable t = CsvTable::read((d / "summary.csv").string());
+  REQUIRE(t.rows() == 4);
+  for (const char* col : {"cells per mean diameter (-)", "resolution error (%)", "resolution error kind (-)",
+                          "resolution error source (-)"})
+    CHECK(t.index(col) >= 0);
+  auto num = [&](std::size_t r, const char* col) { return std::stod(cell(t, t.at(r), col)); };
+  // cells per mean diameter: D / dx of each case's scene (summary.csv keeps 9 digits)
+  const double dx = 2.3e-4;
+  CHECK(num(0, "cells per mean diameter (-)") == Approx(1e-3 / dx).epsilon(1e-8));
+  CHECK(num(1, "cells per mean diameter (-)") == Approx(2e-3 / dx).epsilon(1e-8));
+  CHECK(num(2, "cells per mean diameter (-)") == Approx(3e-3 / dx).epsilon(1e-8));
+  CHECK(cell(t, t.at(3), "cells per mean diameter (-)") == "nan");
+  CHECK(cell(t, t.at(3), "resolution error kind (-)") == "unknown resolution");
+  // the critical-velocity ladder's picks at those resolutions: 1 mm coarser than its coarsest
+  // level, 2 mm measured, 3 mm at its finest level (an upper bound)
+  const auto pick = [](double cells) { return je::units::quoted_resolution_error(je::units::Ladder::CriticalVelocity, cells); };
+  CHECK(pick(1e-3 / dx).kind == Q::Unmeasured);
+  CHECK(cell(t, t.at(0), "resolution error kind (-)") == "unmeasured");
+  CHECK(cell(t, t.at(0), "resolution error (%)") == "nan");
+  CHECK(pick(2e-3 / dx).kind == Q::Measured);
+  CHECK(cell(t, t.at(1), "resolution error kind (-)") == "measured");
+  CHECK(num(1, "resolution error (%)") == Approx(pick(2e-3 / dx).pct));
+  CHECK(pick(3e-3 / dx).kind == Q::Bound);
+  CHECK(cell(t, t.at(2), "resolution error kind (-)") == "upper bound");
+  CHECK(num(2, "resolution error (%)") == Approx(pick(3e-3 / dx).pct));
+  CHECK(cell(t, t.at(1), "resolution error source (-)").find("critical inlet velocity ladder") == 0);
+
+  // the onset study's metric (x/H) quotes the onset-time ladder: measured at 1 mm already
+  const Study o = resolution_study("onset.x_over_H");
+  const auto og = aggregate(o, synthetic_results(o));
+  REQUIRE(og.size() == 3);
+  CHECK(og[0].resolution.kind == Q::Measured);
+  CHECK(og[0].resolution.pct ==
+        je::units::quoted_resolution_error(je::units::Ladder::OnsetTime, 1e-3 / dx).pct);
+  // a metric no ladder measured: no figure, said so
+  const Study f = resolution_study("free_jet.exponent");
+  write_summary_csv((d / "f.csv").string(), f, aggregate(f, synthetic_results(f)));
+  CsvTable ft = CsvTable::read((d / "f.csv").string());
+  CHECK(cell(ft, ft.at(0), "resolution error kind (-)") == "no ladder");
+  CHECK(cell(ft, ft.at(0), "resolution error (%)") == "nan");
+  fs::remove_all(d);
+}
+
 TEST_CASE("local parallel study: one row per case, failures recorded, statistics per group", "[integration]") {
   fs::path d = fresh_dir("jobs");
   write(d / "study.toml", tiny_study("0.3, 0.6, 0.9", "1, 2"));

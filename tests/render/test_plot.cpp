@@ -141,6 +141,71 @@ TEST_CASE("log axes, error bars, vlines, circles, legend, stacked panels", "[uni
   CHECK(dark_pixels(img, PixelRect{geo[0].area.x + geo[0].area.w - 120, geo[0].area.y + 8, 112, 50}) > 20);
 }
 
+TEST_CASE("a second, outer error bar: wider and lighter, dashed where a bound; open markers; caption notes", "[unit]") {
+  // Fig. 11 shape with a resolution error per point: points at x = 1, 2, 3 with +- 0.1 (seeds)
+  // and +- 0.5 (resolution); point 2's outer bar dashed (a bound), point 3 without one, open
+  Figure fig;
+  fig.w = 700;
+  fig.h = 600;
+  Plot p;
+  p.title = "critical velocity";
+  p.xlabel = "D (mm)";
+  p.ylabel = "U (m/s)";
+  p.xmin = 0; p.xmax = 4; p.ymin = 0; p.ymax = 4;
+  p.legend = false;
+  PlotSeries s{"", {1, 2, 3}, {2, 2, 2}, {0.1, 0.1, 0.1}, PlotSeries::Markers, 0x1f77b4, PlotSeries::Square};
+  s.yerr_outer = {0.5, 0.5, std::nan("")};
+  s.outer_dashed = {false, true, false};
+  s.hollow = {false, false, true};
+  p.series.push_back(s);
+  p.notes = {"Thin dark bars: +- 1 sd over seeds. Wide light bars: +- the resolution error x the mean.",
+             "second note line"};
+  fig.panels.push_back(p);
+  const Image img = render_figure(fig);
+  const PanelGeometry g = figure_layout(fig)[0];
+  const Rgb blue{0x1f, 0x77, 0xb4};
+  const Rgb light{static_cast<std::uint8_t>(255 - 0.4 * (255 - 0x1f)), static_cast<std::uint8_t>(255 - 0.4 * (255 - 0x77)),
+                  static_cast<std::uint8_t>(255 - 0.4 * (255 - 0xb4))};  // the series colour at 40 % on white
+  auto px = [&](double x) { return g.to_px_x(x); };
+  auto py = [&](double y) { return g.to_px_y(y); };
+  // point 1: dark inner bar at 2.05, the light outer bar beyond it (2.3, 2 px off the centre line:
+  // the outer bar is 6 px wide, the inner 1.5 px), nothing beyond the outer caps (2.7)
+  CHECK(near(img, px(1), py(2.05), blue, 60));
+  CHECK(channel_diff(img.at(static_cast<int>(px(1)) + 2, static_cast<int>(py(2.3))), light) <= 12);
+  CHECK(channel_diff(img.at(static_cast<int>(px(1)) + 8, static_cast<int>(py(2.5))), light) <= 40);  // wide cap
+  CHECK(img.at(static_cast<int>(px(1)) + 2, static_cast<int>(py(2.7))).r > 240);
+  // point 2: the dashed outer bar has gaps along it, the solid one none
+  int gaps1 = 0, gaps2 = 0;
+  for (int y = static_cast<int>(py(2.45)); y <= static_cast<int>(py(2.15)); ++y) {
+    gaps1 += img.at(static_cast<int>(px(1)) + 2, y).r > 240;
+    gaps2 += img.at(static_cast<int>(px(2)) + 2, y).r > 240;
+  }
+  CHECK(gaps1 == 0);
+  CHECK(gaps2 > 3);
+  // point 3: no outer bar; its marker open (white centre, blue rim), point 1's filled
+  CHECK(img.at(static_cast<int>(px(3)) + 2, static_cast<int>(py(2.3))).r > 240);
+  CHECK(channel_diff(img.at(static_cast<int>(px(1)), static_cast<int>(py(2))), blue) <= 30);
+  const Rgb c3 = img.at(static_cast<int>(px(3)) + 2, static_cast<int>(py(2)) - 1);
+  CHECK((c3.r > 230 && c3.g > 230 && c3.b > 230));
+  CHECK(near(img, px(3) + 4, py(2), blue, 60, 1));
+  // the notes: two lines under the x label, reported as note boxes, overlapping nothing
+  std::vector<TextBox> notes, others;
+  for (auto& t : figure_text(fig)) (t.kind == TextBox::Note ? notes : others).push_back(t);
+  REQUIRE(notes.size() == 2);
+  for (auto& n : notes) {
+    CHECK(n.box.y > g.area.y + g.area.h);
+    CHECK(n.box.y + n.box.h <= fig.h);
+    for (auto& o : others)
+      CHECK_FALSE((n.box.x < o.box.x + o.box.w && o.box.x < n.box.x + n.box.w && n.box.y < o.box.y + o.box.h &&
+                   o.box.y < n.box.y + n.box.h));
+    CHECK(dark_pixels(img, n.box) > 10);
+  }
+  // a wrong length is refused like yerr's
+  Figure bad = fig;
+  bad.panels[0].series[0].yerr_outer = {0.5};
+  CHECK_THROWS_AS(render_figure(bad), je::InputError);
+}
+
 TEST_CASE("bars with category labels (per-stage time breakdown)", "[unit]") {
   Figure fig;
   fig.w = 700;

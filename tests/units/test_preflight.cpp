@@ -1,5 +1,7 @@
 // Preflight: the units table for the paper's Table 1 and the refusals with their fixes.
 #include <catch2/catch.hpp>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -282,6 +284,66 @@ TEST_CASE("the quoted error is the ladder's at the nearest measured level at or 
   const std::string f = units::measured_error_text(between, false);
   CHECK(f.find("fixed bed") != std::string::npos);
   CHECK(f.find("onset time") == std::string::npos);
+}
+
+TEST_CASE("the resolution error picker: level at or below, a bound at or above the finest, nothing below the coarsest (issue 15)", "[unit]") {
+  using Q = units::QuotedResolutionError;
+  const auto& rows = units::measured_resolution_errors();
+  struct L {
+    units::Ladder ladder;
+    double units::MeasuredResolutionError::*pct;
+  };
+  for (const L l : {L{units::Ladder::OnsetTime, &units::MeasuredResolutionError::onset_time_pct},
+                    L{units::Ladder::CriticalVelocity, &units::MeasuredResolutionError::critical_velocity_pct},
+                    L{units::Ladder::FixedBed, &units::MeasuredResolutionError::fixed_bed_pct}}) {
+    std::vector<const units::MeasuredResolutionError*> lv;  // this ladder's levels, coarse to fine
+    for (auto& r : rows)
+      if (std::isfinite(r.*l.pct)) lv.push_back(&r);
+    std::sort(lv.begin(), lv.end(), [](auto* a, auto* b) { return a->cells_per_mean_diameter < b->cells_per_mean_diameter; });
+    REQUIRE(lv.size() >= 2);
+    const double finest = units::quoted_resolution_error(l.ladder, 1e9).finest;
+    INFO("ladder with finest level " << finest);
+    CHECK(finest > lv.back()->cells_per_mean_diameter);  // the reference itself has no row
+    for (std::size_t k = 0; k < lv.size(); ++k) {
+      // at a level: its own figure, measured
+      const Q at = units::quoted_resolution_error(l.ladder, lv[k]->cells_per_mean_diameter);
+      CHECK(at.kind == Q::Measured);
+      CHECK(at.pct == lv[k]->*l.pct);
+      CHECK(at.level == lv[k]->cells_per_mean_diameter);
+      CHECK(units::quoted_error_text(at).rfind("<=", 0) == std::string::npos);
+      // between it and the next finer level (or the reference): still its figure
+      const double next = k + 1 < lv.size() ? lv[k + 1]->cells_per_mean_diameter : finest;
+      const Q mid = units::quoted_resolution_error(l.ladder, 0.5 * (lv[k]->cells_per_mean_diameter + next));
+      CHECK(mid.kind == Q::Measured);
+      CHECK(mid.pct == lv[k]->*l.pct);
+    }
+    // at and above the finest level: the finest measured level's figure, as an upper bound
+    for (double c : {finest, 1.7 * finest}) {
+      const Q b = units::quoted_resolution_error(l.ladder, c);
+      CHECK(b.kind == Q::Bound);
+      CHECK(b.pct == lv.back()->*l.pct);
+      CHECK(units::quoted_error_text(b).rfind("<= ", 0) == 0);
+    }
+    // below the coarsest level: unmeasured, no figure (the coarsest named for the text's lower bound)
+    const Q u = units::quoted_resolution_error(l.ladder, 0.8 * lv.front()->cells_per_mean_diameter);
+    CHECK(u.kind == Q::Unmeasured);
+    CHECK(std::isnan(u.pct));
+    CHECK(u.level == lv.front()->cells_per_mean_diameter);
+    CHECK(u.level_pct == lv.front()->*l.pct);
+    CHECK(units::quoted_error_text(u) == "unmeasured (coarser than any measured level)");
+    CHECK(units::quoted_resolution_error(l.ladder, std::nan("")).kind == Q::Unmeasured);
+  }
+  // the paper studies' points at dx = 0.23 mm: 2 mm grains (8.696 cells/D) count as the ladder's
+  // 8.7-cell level (labels have 3 significant figures), 3 mm (13.04) reach the critical ladder's
+  // reference, 1 mm (4.35) is coarser than its coarsest level
+  const auto on2 = units::quoted_resolution_error(units::Ladder::OnsetTime, 2e-3 / 2.3e-4);
+  CHECK(on2.level == Approx(8.7));
+  const auto cr3 = units::quoted_resolution_error(units::Ladder::CriticalVelocity, 3e-3 / 2.3e-4);
+  CHECK(cr3.kind == units::QuotedResolutionError::Bound);
+  CHECK(units::quoted_resolution_error(units::Ladder::CriticalVelocity, 1e-3 / 2.3e-4).kind ==
+        units::QuotedResolutionError::Unmeasured);
+  // the warning's sentence says the same: "<= " at or above the finest level
+  CHECK(units::measured_error_text(3e-3 / 2.3e-4, true).find("critical inlet velocity <= ") != std::string::npos);
 }
 
 TEST_CASE("grains at 4 to 10 cells per hydraulic diameter are a note, below 4 a warning", "[unit]") {
