@@ -152,10 +152,18 @@ std::string unit_of(const std::string& key) {
 bool resolution_ladder(const std::string& metric, units::Ladder* ladder) {
   units::Ladder l = units::Ladder::OnsetTime;
   if (metric == "onset.inlet_velocity_m_per_s") l = units::Ladder::CriticalVelocity;
-  else if (metric.rfind("onset.", 0) != 0) return false;
+  else if (metric != "onset.time_s" && metric != "onset.x_over_H" && metric != "onset.x_m") return false;
   if (ladder) *ladder = l;
   return true;
 }
+
+namespace {
+// The ladder measured the metric itself (not only the onset time standing for the first mover's
+// place): its error can be drawn as +- error % x the metric's mean.
+bool ladder_measures(const std::string& metric) {
+  return metric == "onset.inlet_velocity_m_per_s" || metric == "onset.time_s";
+}
+}  // namespace
 
 namespace {
 // Cells per mean grain diameter of one case as it ran: its scene (base + [set] + grid values)
@@ -271,7 +279,9 @@ std::string error_source(const Study& s, const GroupStats& g) {
   const auto& q = g.resolution;
   const std::string ladder = std::string(ladder_name(l)) + " ladder (3 mm beds)";
   // x/H quotes the onset time's error: the onset ladder found the same first mover at every level
-  const std::string xh = s.metric == "onset.x_over_H" ? "; x/H itself: the same first mover at every level" : "";
+  const std::string xh = s.metric == "onset.x_over_H" || s.metric == "onset.x_m"
+                             ? "; the first mover's place itself: the same grain at every level"
+                             : "";
   switch (q.kind) {
     case units::QuotedResolutionError::Measured:
       return ladder + " at " + fmt_level(q.level) + " cells per mean diameter against " + fmt_level(q.finest) + xh;
@@ -431,7 +441,7 @@ render::Figure critical_velocity_figure(const Study& s, const Axes& a, const std
   // title and labels from the metric's name and unit; the paper's figure named only when it is
   // the paper's quantity
   units::Ladder ladder = units::Ladder::OnsetTime;
-  const bool with_resolution = resolution_ladder(s.metric, &ladder) && any_resolution(groups);
+  const bool with_resolution = ladder_measures(s.metric) && resolution_ladder(s.metric, &ladder) && any_resolution(groups);
   p.title = capitalised(words_of(s.metric)) + " vs " + words_of(a.key) + ": mean \u00b1 1 sd over seeds" +
             (with_resolution ? ", \u00b1 resolution error" : "") +
             (s.metric == "onset.inlet_velocity_m_per_s" && a.key == "grains.mean_diameter" ? " (cf. paper Fig. 11)" : "");

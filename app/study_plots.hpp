@@ -34,9 +34,10 @@ struct GroupStats {
 };
 
 // The accuracy ladder whose error a study metric quotes: the critical inlet velocity ladder for
-// onset.inlet_velocity_m_per_s, the onset-time ladder for the other onset.* results (x/H: the
+// onset.inlet_velocity_m_per_s, the onset-time ladder for onset.time_s, x_over_H and x_m (x/H: the
 // onset ladder found the same first mover at every level, so x/H has no error of its own and the
-// onset time's stands for the onset); false for a metric no ladder measured.
+// onset time's stands for the onset; summary.csv says so, the figures draw no bar of it for x/H);
+// false for a metric no ladder measured.
 bool resolution_ladder(const std::string& metric, units::Ladder* ladder);
 
 // Groups in order of first appearance in `results` (rows are in case order). The resolution of

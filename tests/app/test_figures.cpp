@@ -171,6 +171,13 @@ TEST_CASE("study figures carry the resolution error per point: outer bars, bound
   const auto& ol = figs[1].second.panels[0];
   CHECK(ol.notes[0].find("D\u00a0=\u00a01\u00a0mm: 4.35 cells/D, onset time error ") != std::string::npos);
   CHECK(ol.notes[1].find("x/H has no measured resolution error") != std::string::npos);
+  // x/H as the metric: no bar of the onset time's error around a mean x/H, the notes stay
+  app::Study xs = s;
+  xs.metric = "onset.x_over_H";
+  const auto xfigs = app::study_figures(xs, t, app::aggregate(xs, t));
+  CHECK(xfigs[0].second.panels[0].series[0].yerr_outer.empty());
+  CHECK(xfigs[0].second.panels[0].notes.empty());
+  CHECK(xfigs[1].second.panels[0].notes.size() == 2);
   // without known resolutions (a table of no study's cases) the figures stay as before
   app::Study bare = s;
   bare.base_scene = "";
