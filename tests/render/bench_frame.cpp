@@ -115,8 +115,8 @@ TEST_CASE("sample figure for a visual check", "[.bench]") {
   top.xlabel = "z/b (-)";
   top.ylabel = "u/U0 (-)";
   top.logx = top.logy = true;
-  PlotSeries law{"2.47 (z/b)^-1/2", {}, {}, {}, PlotSeries::Dashed, 0x000000, PlotSeries::Circle};
-  PlotSeries sim{"simulation", {}, {}, {}, PlotSeries::LineMarkers, 0x1f77b4, PlotSeries::Square};
+  PlotSeries law{"2.47 (z/b)^-1/2", {}, {}, {}, PlotSeries::Dashed, 0x000000, PlotSeries::Circle, {}, {}, {}};
+  PlotSeries sim{"simulation", {}, {}, {}, PlotSeries::LineMarkers, 0x1f77b4, PlotSeries::Square, {}, {}, {}};
   for (int k = 0; k <= 20; ++k) {
     const double z = std::pow(10.0, 0.1 * k);
     law.x.push_back(z); law.y.push_back(2.47 / std::sqrt(z));
@@ -130,7 +130,7 @@ TEST_CASE("sample figure for a visual check", "[.bench]") {
   bottom.vlines = {-1, 1};
   bottom.circles = {{0.0, 2.0}};
   bottom.series = {{"runs", {-2, -1, 0, 1, 2}, {3, 2.5, 2, 2.5, 3}, {0.2, 0.2, 0.3, 0.2, 0.2},
-                    PlotSeries::Markers, 0x2ca02c, PlotSeries::Diamond}};
+                    PlotSeries::Markers, 0x2ca02c, PlotSeries::Diamond, {}, {}, {}}};
   fig.panels = {top, bottom};
   save_figure(fig, (std::filesystem::temp_directory_path() / "je_sample_figure.png").string());
   Figure bars;
@@ -138,8 +138,8 @@ TEST_CASE("sample figure for a visual check", "[.bench]") {
   p.title = "time per stage";
   p.ylabel = "time (ms)";
   p.categories = {"stream", "collide", "dem", "couple"};
-  p.series = {{"1 thread", {0, 1, 2, 3}, {4, 8, 2, 6}, {}, PlotSeries::Bars, 0xff7f0e, PlotSeries::Square},
-              {"2 threads", {0, 1, 2, 3}, {2, 4.5, 1.5, 3.5}, {}, PlotSeries::Bars, 0x1f77b4, PlotSeries::Square}};
+  p.series = {{"1 thread", {0, 1, 2, 3}, {4, 8, 2, 6}, {}, PlotSeries::Bars, 0xff7f0e, PlotSeries::Square, {}, {}, {}},
+              {"2 threads", {0, 1, 2, 3}, {2, 4.5, 1.5, 3.5}, {}, PlotSeries::Bars, 0x1f77b4, PlotSeries::Square, {}, {}, {}}};
   bars.panels = {p};
   save_figure(bars, (std::filesystem::temp_directory_path() / "je_sample_bars.png").string());
   CHECK(true);

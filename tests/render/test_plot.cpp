@@ -91,8 +91,8 @@ TEST_CASE("log axes, error bars, vlines, circles, legend, stacked panels", "[uni
   top.xlabel = "z/b (-)";
   top.ylabel = "u/U0 (-)";
   top.logx = top.logy = true;
-  PlotSeries law{"law", {}, {}, {}, PlotSeries::Dashed, 0x000000, PlotSeries::Circle};
-  PlotSeries sim{"sim", {}, {}, {}, PlotSeries::Markers, 0x1f77b4, PlotSeries::Square};
+  PlotSeries law{"law", {}, {}, {}, PlotSeries::Dashed, 0x000000, PlotSeries::Circle, {}, {}, {}};
+  PlotSeries sim{"sim", {}, {}, {}, PlotSeries::Markers, 0x1f77b4, PlotSeries::Square, {}, {}, {}};
   for (int k = 0; k <= 20; ++k) {
     const double z = std::pow(10.0, 0.1 * k);
     law.x.push_back(z); law.y.push_back(2.47 / std::sqrt(z));
@@ -106,7 +106,7 @@ TEST_CASE("log axes, error bars, vlines, circles, legend, stacked panels", "[uni
   bottom.vlines = {-1, 1};
   bottom.circles = {{0.0, 2.0}};
   PlotSeries sc{"runs", {-2, -1, 0, 1, 2}, {3, 2.5, 2, 2.5, 3}, {0.2, 0.2, 0.3, 0.2, 0.2},
-                PlotSeries::Markers, 0x2ca02c, PlotSeries::Diamond};
+                PlotSeries::Markers, 0x2ca02c, PlotSeries::Diamond, {}, {}, {}};
   bottom.series = {sc};
   fig.panels = {top, bottom};
   const Image img = render_figure(fig);
@@ -153,7 +153,7 @@ TEST_CASE("a second, outer error bar: wider and lighter, dashed where a bound; o
   p.ylabel = "U (m/s)";
   p.xmin = 0; p.xmax = 4; p.ymin = 0; p.ymax = 4;
   p.legend = false;
-  PlotSeries s{"", {1, 2, 3}, {2, 2, 2}, {0.1, 0.1, 0.1}, PlotSeries::Markers, 0x1f77b4, PlotSeries::Square};
+  PlotSeries s{"", {1, 2, 3}, {2, 2, 2}, {0.1, 0.1, 0.1}, PlotSeries::Markers, 0x1f77b4, PlotSeries::Square, {}, {}, {}};
   s.yerr_outer = {0.5, 0.5, std::nan("")};
   s.outer_dashed = {false, true, false};
   s.hollow = {false, false, true};
@@ -214,7 +214,7 @@ TEST_CASE("bars with category labels (per-stage time breakdown)", "[unit]") {
   p.title = "time per stage";
   p.ylabel = "time (ms)";
   p.categories = {"stream", "collide", "dem", "couple"};
-  p.series.push_back({"ms", {0, 1, 2, 3}, {4, 8, 2, 6}, {}, PlotSeries::Bars, 0xff7f0e, PlotSeries::Square});
+  p.series.push_back({"ms", {0, 1, 2, 3}, {4, 8, 2, 6}, {}, PlotSeries::Bars, 0xff7f0e, PlotSeries::Square, {}, {}, {}});
   fig.panels.push_back(p);
   const Image img = render_figure(fig);
   const PanelGeometry g = figure_layout(fig)[0];
@@ -235,7 +235,7 @@ TEST_CASE("figure input errors", "[unit]") {
   Figure fig;
   CHECK_THROWS_AS(render_figure(fig), je::InputError);
   Plot p;
-  p.series.push_back({"bad", {0, 1}, {0}, {}, PlotSeries::Line, 0, PlotSeries::Circle});
+  p.series.push_back({"bad", {0, 1}, {0}, {}, PlotSeries::Line, 0, PlotSeries::Circle, {}, {}, {}});
   fig.panels.push_back(p);
   CHECK_THROWS_AS(render_figure(fig), je::InputError);
 }
@@ -243,7 +243,7 @@ TEST_CASE("figure input errors", "[unit]") {
 TEST_CASE("save_figure writes a PNG", "[unit]") {
   Figure fig;
   Plot p;
-  p.series.push_back({"a", {0, 1, 2}, {1, 0, 1}, {}, PlotSeries::LineMarkers, 0x9467bd, PlotSeries::Triangle});
+  p.series.push_back({"a", {0, 1, 2}, {1, 0, 1}, {}, PlotSeries::LineMarkers, 0x9467bd, PlotSeries::Triangle, {}, {}, {}});
   fig.panels.push_back(p);
   auto path = test::temp_dir("je_test_fig");
   path += ".png";
