@@ -186,11 +186,13 @@ std::vector<GroupStats> aggregate(const Study& s, const CsvTable& t) {
   const int st = t.index("status"), mc = t.index(s.metric), xc = t.index("onset.x_over_H");
   std::vector<GroupStats> groups;
   std::vector<std::vector<double>> metric, xh;
+  std::vector<std::size_t> group_of;  // per row of t, its group (the resolution pass below reuses it)
   for (auto& r : t.cells()) {
     std::vector<std::string> key;
     for (int c : gcol) key.push_back(c >= 0 ? r[std::size_t(c)] : "");
     auto it = std::find_if(groups.begin(), groups.end(), [&](auto& g) { return g.values == key; });
     std::size_t gi = std::size_t(it - groups.begin());
+    group_of.push_back(gi);
     if (it == groups.end()) {
       GroupStats g;
       g.values = key;
@@ -217,13 +219,10 @@ std::vector<GroupStats> aggregate(const Study& s, const CsvTable& t) {
     const std::vector<Case> cases = expand_cases(s);
     for (auto& c : cases) by_id[c.id] = &c;
     std::vector<std::vector<double>> cells(groups.size());
+    std::size_t row = 0;
     for (auto& r : t.cells()) {
-      std::vector<std::string> key;
-      for (int c : gcol) key.push_back(c >= 0 ? r[std::size_t(c)] : "");
-      const auto gi = std::size_t(std::find_if(groups.begin(), groups.end(), [&](auto& g) { return g.values == key; }) -
-                                  groups.begin());
       auto it = by_id.find(r[std::size_t(idc)]);
-      cells[gi].push_back(it == by_id.end() ? kNaN : case_cells_per_mean_diameter(s, *it->second));
+      cells[group_of[row++]].push_back(it == by_id.end() ? kNaN : case_cells_per_mean_diameter(s, *it->second));
     }
     for (std::size_t i = 0; i < groups.size(); ++i) {
       double v = cells[i].empty() ? kNaN : cells[i][0];
