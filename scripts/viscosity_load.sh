@@ -41,7 +41,7 @@ while [ $# -gt 0 ]; do
     --velocities) VELS=$2; shift ;;
     --at) AT=$2; shift ;;
     --jobs) JOBS=$2; shift ;;
-    -h|--help) sed -n '2,24p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,23p' "$0"; exit 0 ;;
     *) echo "viscosity_load.sh: unknown option $1 (see --help)" >&2; exit 2 ;;
   esac
   shift
