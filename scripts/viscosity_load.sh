@@ -90,7 +90,10 @@ rm -f "$JOBFILE"
   for D in $SIZES; do for S in $SEEDS; do for NU in $NUS; do for U in $VELS; do
     dir="$OUT/runs/D${D}_s${S}_nu${NU}_U$U"
     [ -f "$dir/summary.json" ] || continue
-    um=$(awk -F, 'NR > 1 { d = $2 - 0.5; if (d < 0) d = -d; if (n == 0 || d < best) { best = d; u = $3 }; n++ } END { print u }' \
+    # columns found by name in the header (sim/simulation/analysis_flow.cpp writes the table)
+    um=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
+      { d = $col["h_over_H"] - 0.5; if (d < 0) d = -d; if (n == 0 || d < best) { best = d; u = $col["u_m_per_s"] }; n++ }
+      END { print u }' \
       "$dir/series/impinging_centreline.csv")
     jq -r --arg D "$D" --arg S "$S" --arg nu "$NU" --arg U "$U" --arg um "$um" '.results.fixed_bed as $b |
       [$D, $S, $nu, $U, $b.top3_grain_force_N_per_m, $b.peak_pressure_Pa, $b.peak_wall_shear_Pa, $um,
