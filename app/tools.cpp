@@ -16,6 +16,7 @@
 #include "sim/dem/bed.hpp"
 #include "sim/dem/bed_io.hpp"
 #include "sim/simulation/analysis.hpp"
+#include "sim/simulation/simulation.hpp"
 #include "sim/io/files.hpp"
 #include "sim/io/snapshot.hpp"
 #include "sim/scene/parse.hpp"
@@ -44,21 +45,7 @@ int bed_main(const BedOptions& o) {
     if (!fs::is_directory(dir, ec))
       throw InputError(o.out, "--out", "cannot write the bed file: '" + dir.string() + "' is not an existing folder");
   }
-  dem::BedSpec b;
-  b.width = spec.lx;
-  b.height = g.bed_height;
-  b.mean_diameter = g.mean_diameter;
-  b.polydispersity = g.polydispersity;
-  b.density = g.density;
-  b.seed = spec.seed;
-  b.contact.kn = g.contact.kn;
-  b.contact.ks = g.contact.ks;
-  b.contact.mu = g.contact.friction;
-  b.contact.has_rolling = false;
-  // settled when the fastest grain stays below 2 % of sqrt(g D_mean) (~3.4 mm/s for 3 mm grains)
-  // for 0.02 s: the residual creep of the regularised friction is ~1e-3 m/s (dem/bed.hpp).
-  b.settle_speed_fraction = 0.02;
-  b.max_time = 20.0;
+  const dem::BedSpec b = sim::bed_spec_of(spec);
   std::fprintf(stderr, "building bed: width %.4g m, height %.4g m, D_mean %.4g m, polydispersity %.3g, seed %llu\n",
                b.width, b.height, b.mean_diameter, b.polydispersity, (unsigned long long)b.seed);
   auto bed = dem::build_bed(b);

@@ -43,6 +43,19 @@ DiskSet from_bed(const dem::Bed& b, double hydraulic) {
 }
 
 dem::Bed generate(const scene::SceneSpec& s) {
+  const dem::BedSpec b = bed_spec_of(s);
+  try {
+    return dem::build_bed(b);
+  } catch (const InstabilityError& e) {
+    throw InstabilityError(std::string(kPhaseBedGeneration) + ": " + e.what());
+  } catch (const InputError& e) {
+    // dem/bed.cpp names its own keys ("bed.width"); point at the scene's [grains] block instead
+    throw InputError(s.file, "grains", std::string("the generated bed is refused: ") + e.what() + " (" + e.key + ")");
+  }
+}
+}  // namespace
+
+dem::BedSpec bed_spec_of(const scene::SceneSpec& s) {
   dem::BedSpec b;
   b.width = s.lx;
   b.height = s.grains.bed_height;
@@ -58,16 +71,8 @@ dem::Bed generate(const scene::SceneSpec& s) {
   // for 0.02 s: the residual creep of the regularised friction is ~1e-3 m/s (dem/bed.hpp).
   b.settle_speed_fraction = 0.02;
   b.max_time = 20.0;
-  try {
-    return dem::build_bed(b);
-  } catch (const InstabilityError& e) {
-    throw InstabilityError(std::string(kPhaseBedGeneration) + ": " + e.what());
-  } catch (const InputError& e) {
-    // dem/bed.cpp names its own keys ("bed.width"); point at the scene's [grains] block instead
-    throw InputError(s.file, "grains", std::string("the generated bed is refused: ") + e.what() + " (" + e.key + ")");
-  }
+  return b;
 }
-}  // namespace
 
 // Fixed disks: [[obstacle]] entries keep their radius in the fluid (a cylinder is a cylinder);
 // beds (file or generated) are seen with the hydraulic radius factor * R (paper Table 1).

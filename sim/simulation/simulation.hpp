@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/dem/bed.hpp"
 #include "sim/io/files.hpp"
 #include "sim/io/json.hpp"
 #include "sim/scene/spec.hpp"
@@ -33,6 +34,11 @@ struct DiskSet {  // plain disk list in SI (fixed obstacles or initial grains)
 // Throws InputError (file, line, what) for unreadable beds or disks outside the domain.
 DiskSet load_fixed_disks(const scene::SceneSpec& s);
 DiskSet load_grains(const scene::SceneSpec& s);
+
+// The deposition a scene's generated bed is built with (width, height, sizes, seed, contact law,
+// settling criterion): one definition for the runs and `jeterosion bed`, so a bed written by the
+// tool is the bed a run with grains.bed = "" deposits.
+dem::BedSpec bed_spec_of(const scene::SceneSpec& s);
 
 struct FluidFields {  // SI, cell-centred, row-major j*nx+i, NaN in solid cells
   int nx = 0, ny = 0;
