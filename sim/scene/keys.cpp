@@ -200,6 +200,7 @@ std::vector<Key> build_table() {
       K("boundary", "right", T::Choice, "", "side x = Lx", JE_FIELD(s.sides[1])).def(std::string("wall")).choices(side_kinds),
       K("boundary", "bottom", T::Choice, "", "side y = 0", JE_FIELD(s.sides[2])).def(std::string("wall")).choices(side_kinds),
       K("boundary", "top", T::Choice, "", "side y = Ly", JE_FIELD(s.sides[3])).def(std::string("wall")).choices(side_kinds),
+      K("boundary", "outlet_pressure_relaxation", T::Number, "per LBM step", "pins each outlet's pressure level to the reference (0: floats, 1: fixed-pressure outlet)", JE_FIELD(s.outlet_pressure_relaxation)).def(0.005).range(0, 1),
       // [[inlet]]
       K("inlet", "side", T::Choice, "", "the wall the nozzle sits in", JE_FIELD(s.inlets[i].side)).required().choices({"left", "right", "bottom", "top"}),
       K("inlet", "center", T::Number, "m", "centre along the side (x for top/bottom, y for left/right)", JE_FIELD(s.inlets[i].center))

@@ -153,6 +153,9 @@ struct SceneSpec {
   double lx = 0, ly = 0, dx = 0;  // m
   FluidSpec fluid;
   std::array<SideKind, 4> sides{SideKind::Wall, SideKind::Wall, SideKind::Wall, SideKind::Wall};
+  // Outlet pressure level: blend weight per LBM step toward f^eq(rho0, u) at rest (lbm/boundary.hpp).
+  // Higher pins each outlet's level harder (less drift between two open sides, more reflection).
+  double outlet_pressure_relaxation = 0.005;
   std::vector<InletSpec> inlets;
   std::vector<ObstacleSpec> obstacles;
   std::string obstacle_bed;   // obstacles.bed: fixed bed from a bed file

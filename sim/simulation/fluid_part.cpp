@@ -52,6 +52,7 @@ struct FluidPart final : FluidBase {
     sides.right = kind(s.sides[1]);
     sides.bottom = kind(s.sides[2]);
     sides.top = kind(s.sides[3]);
+    sides.outlet_pressure_relaxation = s.outlet_pressure_relaxation;
     periodic_x = s.sides[0] == scene::SideKind::Periodic;
     periodic_y = s.sides[2] == scene::SideKind::Periodic;
     std::vector<lbm::InletSpec> lin;
