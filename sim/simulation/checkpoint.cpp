@@ -3,19 +3,22 @@
 // the same bits (tests/simulation/test_checkpoint.cpp, at 1 and 2 threads).
 //
 // FILE: "JECHECKPOINT\n", format version, scene fingerprint, lattice size and precision, grain
-// and fixed-disk counts, time and step (all read before any state is touched, for the refusal
-// messages), the driver's bytes, the state (Archive, sim/io/checkpoint.hpp), and an FNV-1a
+// and fixed-disk counts, time and step, the scene's key lines (all read before any state is
+// touched, for the refusal messages, which name the keys that differ), the driver's bytes, the state (Archive, sim/io/checkpoint.hpp), and an FNV-1a
 // checksum of everything before it. Cost: one copy of the state into memory and one file
 // write: for a lattice 9 x (nx + 2)(ny + 2) x sizeof(T) bytes of populations, plus about 2-3 kB
 // per grain (its contacts, cover cells and links); `check` states the size for a scene.
 #include <chrono>
 #include <cstring>
+#include <map>
+#include <set>
 #include <cstdio>
 #include <stdexcept>
 
 #include "sim/io/checkpoint.hpp"
 #include "sim/io/files.hpp"
 #include "sim/probe/first_motion.hpp"
+#include "sim/scene/keys.hpp"
 #include "sim/simulation/simulation.hpp"
 #include "sim/simulation/simulation_impl.hpp"
 
@@ -24,7 +27,9 @@ namespace je::sim {
 namespace {
 
 constexpr char kMagic[] = "JECHECKPOINT\n";
-constexpr std::uint32_t kVersion = 1;
+// 2: the fingerprint walks the scene-key table and the header carries its key lines (version 1
+// listed SceneSpec fields by hand and missed grains.tangential, boundary.outlet_pressure_relaxation).
+constexpr std::uint32_t kVersion = 2;
 
 struct Header {
   std::uint32_t version = kVersion;
@@ -33,35 +38,80 @@ struct Header {
   std::uint64_t grains = 0, fixed = 0, steps = 0;
   std::uint64_t disks = 0;  // fingerprint of the built disks (a bed file's content, the deposited bed)
   double time = 0;
+  std::string keys;  // restart_keys() of the scene: the refusal names the keys that differ
   template <class A>
   void checkpoint(A& a) {
-    a(version, fingerprint, nx, ny, precision_bytes, grains, fixed, steps, disks, time);
+    a(version, fingerprint, nx, ny, precision_bytes, grains, fixed, steps, disks, time, keys);
   }
 };
 
-// The spec through an Archive, field by field (no struct padding in the bytes).
-void fingerprint_fields(io::Archive& a, const scene::SceneSpec& s) {
-  a.out(s.name, s.effects.names(), s.seed, s.lx, s.ly, s.dx);
-  const auto& f = s.fluid;
-  a.out(f.density, f.viscosity, f.collision, f.lattice_speed, f.precision, f.trt_magic, f.s_e, f.s_eps, f.s_q,
-        f.mrt_magic_sq, f.body_force.x, f.body_force.y, f.initial_velocity, s.sides);
-  for (auto& in : s.inlets)
-    a.out(in.side, in.center, in.width, in.profile, in.velocity, in.ramp, in.ramp_start, in.smooth_start);
-  for (auto& o : s.obstacles) a.out(o.center.x, o.center.y, o.radius);
-  const auto& g = s.grains;
-  a.out(g.mean_diameter, g.polydispersity, g.bed_height, g.density, g.hydraulic_radius_factor, g.dt_safety,
-        g.settle_time, g.contain_at_outlets);
-  for (auto& e : g.list) a.out(e.center.x, e.center.y, e.velocity.x, e.velocity.y, e.radius, e.angular_velocity);
-  const auto& c = g.contact;
-  a.out(c.kn, c.ks, c.kt, c.eta_n.has_value(), c.eta_n.value_or(0.0), c.restitution, c.friction, c.rolling_friction,
-        c.rolling_viscosity);
-  a.out(s.gravity.x, s.gravity.y, s.coupling.wall, s.coupling.max_subcycles, s.coupling.max_cell_fraction,
-        s.coupling.relink_tolerance);
-  a.out(s.output.every, s.output.fields, s.output.series, s.output.track);
-  a.out(s.onset.threshold, s.onset.stop_at_onset, s.onset.record, s.onset.candidates, s.onset.edge_margin);
-  const auto& an = s.analysis;
-  a.out(an.kind, an.jet_height, an.prominence, an.profile_heights, an.fit_from, an.fit_to, an.steady_tolerance,
-        an.steady_window);
+// The resolved scene as "key = value" lines, one per key of the scene-key table (every entry of
+// the [[inlet]], [[obstacle]] and [[grain]] arrays numbered), in table order, values as the
+// resolved scene writes them (shortest round-trip text: equal text, equal bits). Walking the
+// table rather than listing SceneSpec fields means a key added to the format is compared on
+// restart without anyone remembering to add it here. Left out, because they cannot change the
+// simulated state or the series: scene.duration (a run may be continued longer), the bed file
+// paths (the built disks are compared instead, Header::disks, so a moved bed file is fine) and
+// the output keys that only choose what is written to disk and how frames look.
+bool may_differ(const std::string& key) {
+  static const char* const kKeys[] = {"scene.duration",   "grains.bed",          "obstacles.bed",
+                                      "output.frames",    "output.snapshots",    "output.vtk",
+                                      "output.frame_width", "output.frame_height", "output.arrows",
+                                      "output.grain_colour", "output.theme"};
+  for (const char* k : kKeys)
+    if (key == k) return true;
+  return false;
+}
+
+std::string restart_keys(const scene::SceneSpec& s) {
+  std::string out;
+  for (const auto& sec : scene::section_table()) {
+    if (!scene::section_allowed(s, sec.name)) continue;
+    const std::size_t n = scene::entry_count(s, sec.name);
+    for (std::size_t i = 0; i < n; ++i)
+      for (const auto& k : scene::key_table()) {
+        if (sec.name != std::string(k.section) || may_differ(k.dotted())) continue;
+        auto v = k.get(s, i);
+        if (!v) continue;
+        if (auto* p = std::get_if<scene::Pick>(&*v)) p->name = k.choices.at(std::size_t(p->index));
+        out += std::string(sec.name) + (sec.array ? "[" + std::to_string(i + 1) + "]." : ".") + k.name + " = " +
+               scene::toml_text(*v) + "\n";
+      }
+  }
+  return out;
+}
+
+// "key = value" lines -> key -> value
+std::map<std::string, std::string> key_values(const std::string& text) {
+  std::map<std::string, std::string> m;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    const std::size_t eol = std::min(text.find('\n', at), text.size());
+    const std::string line = text.substr(at, eol - at);
+    const std::size_t eq = line.find(" = ");
+    if (eq != std::string::npos) m[line.substr(0, eq)] = line.substr(eq + 3);
+    at = eol + 1;
+  }
+  return m;
+}
+
+// The keys whose values differ, as "key (checkpoint V, this scene W)", at most `most` of them.
+std::string differing_keys(const std::string& theirs, const std::string& mine, std::size_t most) {
+  const auto a = key_values(theirs), b = key_values(mine);
+  std::vector<std::string> d;
+  auto val = [](const std::map<std::string, std::string>& m, const std::string& k) {
+    auto it = m.find(k);
+    return it == m.end() ? std::string("not set") : it->second;
+  };
+  std::set<std::string> keys;
+  for (auto& [k, v] : a) keys.insert(k);
+  for (auto& [k, v] : b) keys.insert(k);
+  for (const auto& k : keys)
+    if (val(a, k) != val(b, k)) d.push_back(k + " (checkpoint " + val(a, k) + ", this scene " + val(b, k) + ")");
+  std::string out;
+  for (std::size_t i = 0; i < d.size() && i < most; ++i) out += (i ? "; " : "") + d[i];
+  if (d.size() > most) out += "; and " + std::to_string(d.size() - most) + " more";
+  return out;
 }
 
 InputError refuse(const std::string& path, const std::string& why) {
@@ -71,16 +121,15 @@ InputError refuse(const std::string& path, const std::string& why) {
 }  // namespace
 
 std::uint64_t scene_fingerprint(const scene::SceneSpec& s) {
-  io::Archive a = io::Archive::writer();
-  fingerprint_fields(a, s);
-  return io::fnv1a(a.bytes());
+  return io::fnv1a(restart_keys(s));
 }
 
 namespace {
 
 Header header_of(const Simulation& sim, const Simulation::Impl& I) {
   Header h;
-  h.fingerprint = scene_fingerprint(sim.spec());
+  h.keys = restart_keys(sim.spec());
+  h.fingerprint = io::fnv1a(h.keys);
   if (I.fluid) {
     h.nx = I.fluid->nx();
     h.ny = I.fluid->ny();
@@ -160,7 +209,7 @@ std::string Simulation::read_checkpoint(const std::string& path) {
   }
   if (h.version != kVersion)
     throw refuse(path, "checkpoint format version " + std::to_string(h.version) + ", this build reads version " +
-                           std::to_string(kVersion));
+                           std::to_string(kVersion) + "; rerun the scene from its start with this build");
   if (io::fnv1a(a.bytes()) != sum)
     throw refuse(path, "the checkpoint is corrupt or truncated (its checksum does not match); use another one, "
                        "e.g. RUNDIR/checkpoints/last_good.jeck");
@@ -171,13 +220,16 @@ std::string Simulation::read_checkpoint(const std::string& path) {
     std::snprintf(b, sizeof b,
                   "the checkpoint belongs to another scene: it was written by a run with scene fingerprint %016llx "
                   "(lattice %d x %d, %llu grains, %llu fixed disks), this scene (%s with its --set overrides) has "
-                  "%016llx (lattice %d x %d, %llu grains, %llu fixed disks)%s; restart with the scene the run used "
-                  "(its RUNDIR/scene.toml) and the same --set options (scene.duration may differ)",
+                  "%016llx (lattice %d x %d, %llu grains, %llu fixed disks)%s",
                   (unsigned long long)h.fingerprint, h.nx, h.ny, (unsigned long long)h.grains,
                   (unsigned long long)h.fixed, spec_.file.c_str(), (unsigned long long)mine.fingerprint, mine.nx,
                   mine.ny, (unsigned long long)mine.grains, (unsigned long long)mine.fixed,
                   h.disks != mine.disks ? ", and its disks (bed) differ" : "");
-    throw refuse(path, b);
+    std::string why = b;
+    if (h.fingerprint != mine.fingerprint) why += "; keys that differ: " + differing_keys(h.keys, mine.keys, 6);
+    why += "; restart with the scene the run used (its RUNDIR/scene.toml) and the same --set options "
+           "(scene.duration and the output keys that only choose files and frames may differ)";
+    throw refuse(path, why);
   }
   try {
     a(app);

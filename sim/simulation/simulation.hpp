@@ -56,9 +56,10 @@ const std::vector<StageInfo>& stage_table();
 // The plan a scene gets (names), without building anything: `jeterosion check`.
 std::vector<std::string> planned_stages(const scene::SceneSpec& s);
 
-// 64-bit fingerprint of the resolved scene: every key that changes the simulated state or the
-// series (not the file name and bed paths (the bed's disks are compared instead), not
-// scene.duration, so a run may be continued longer, not the look of frames).
+// 64-bit fingerprint of the resolved scene: every key of the scene-key table (so a key added to
+// the format is compared without being listed) except scene.duration (a run may be continued
+// longer), the bed file paths (the bed's disks are compared instead) and the output keys that
+// only choose files and the look of frames (checkpoint.cpp, may_differ).
 std::uint64_t scene_fingerprint(const scene::SceneSpec& s);
 
 class Simulation {

@@ -135,6 +135,34 @@ TEST_CASE("a checkpoint of another scene or a damaged one is refused", "[checkpo
     }
     CHECK(other.steps() == 0);
   }
+  SECTION("another contact-law reading or outlet relaxation: refused, naming the key and both values") {
+    // Version 1 of the format listed SceneSpec fields by hand and accepted both of these.
+    struct Case {
+      std::vector<std::string> set;
+      std::string key, value;
+    };
+    for (const Case& c : {Case{{"grains.tangential=spring", "grains.kt=0"}, "grains.tangential", "\"spring\""},
+                          Case{{"boundary.outlet_pressure_relaxation=0.05"}, "boundary.outlet_pressure_relaxation",
+                               "0.05"}}) {
+      sim::Simulation other(spec_of(0.05, c.set));
+      try {
+        other.read_checkpoint(ck);
+        FAIL("accepted a checkpoint of another scene: " << c.key);
+      } catch (const InputError& e) {
+        const std::string what = e.what();
+        INFO(what);
+        CHECK(what.find("keys that differ: ") != std::string::npos);
+        CHECK(what.find(c.key + " (checkpoint ") != std::string::npos);
+        CHECK(what.find("this scene " + c.value + ")") != std::string::npos);
+      }
+      CHECK(other.steps() == 0);
+    }
+  }
+  SECTION("the output keys that only choose files and frames may differ") {
+    sim::Simulation more(spec_of(0.05, {"output.vtk=true", "output.frame_width=320"}));
+    more.read_checkpoint(ck);
+    CHECK(more.steps() == 50);
+  }
   SECTION("a longer scene.duration is the same scene: the run may be continued longer") {
     sim::Simulation longer(spec_of(0.2));
     longer.read_checkpoint(ck);
