@@ -29,7 +29,8 @@ d=assets/scenes
 # scene:duration (empty duration: the scene's own)
 default="$d/bed_small.toml: $d/bed_paper.toml:0.1 $d/grain_pile.toml: $d/free_jet_ci.toml: $d/free_jet.toml:0.2
 $d/jet_fixed_bed_ci.toml: $d/jet_fixed_bed.toml:0.05 $d/erosion_onset.toml: $d/erosion_onset_paper.toml:0.06
-$d/critical_velocity.toml:0.5 $d/critical_velocity_paper.toml:0.06 $d/cylinder_benchmark.toml:10"
+$d/critical_velocity.toml:0.5 $d/critical_velocity_fixed.toml: $d/critical_velocity_paper.toml:0.06
+$d/cylinder_benchmark.toml:10"
 list=${*:-$default}
 tsv=${COST_CHECK_TSV:-cost_model_check.tsv}
 tmp=$(mktemp -d)
