@@ -111,7 +111,7 @@ int run_main(const RunOptions& o) {
     in_place = !rundir.empty() && std::filesystem::equivalent(out, rundir, ec);
     if (!in_place) validate_out(out, o.force);
     try {
-      sim = std::make_unique<sim::Simulation>(spec);
+      sim = std::make_unique<sim::Simulation>(spec, o.quiet ? dem::BedProgressFn{} : bed_progress_printer());
     } catch (const InputError& e) {
       throw scene::located(spec, e);  // preflight again with the bed's radii, bed files
     } catch (const InstabilityError& e) {

@@ -30,6 +30,23 @@ inline double now_s() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
+// A progress line for a bed deposition (dem::build_bed), on stderr, at most one per `every_s`
+// of wall time: a Table-1 bed of 1 mm grains deposits for tens of minutes.
+inline dem::BedProgressFn bed_progress_printer(double every_s = 10.0) {
+  const double t0 = now_s();
+  return [t0, every_s, last = t0](const dem::BedProgress& p) mutable {
+    const double t = now_s();
+    if (t - last < every_s) return;
+    last = t;
+    std::fprintf(stderr,
+                 "  bed deposition: phase %d of 2 (%s), %.3g s simulated, %zu DEM steps, %zu grains, fastest "
+                 "%.3g m/s (settled below %.3g m/s held %.3g s: %.0f %%), %.0f s wall\n",
+                 p.phase, p.phase == 1 ? "fall and settle" : "trimmed to the bed height, settle again", p.time_s,
+                 p.steps, p.grains, p.max_speed, p.stop_speed, p.hold_s,
+                 p.hold_s > 0 ? 100.0 * std::min(1.0, p.calm_s / p.hold_s) : 0.0, t - t0);
+  };
+}
+
 // ---- run_folder.cpp
 inline constexpr const char* kRunMarker = ".jeterosion_run";
 void validate_out(const std::string& dir, bool force);

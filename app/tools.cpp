@@ -10,6 +10,7 @@
 
 #include "app/commands.hpp"
 #include "app/run.hpp"
+#include "app/run_parts.hpp"
 #include "render/frame_renderer.hpp"
 #include "render/movie.hpp"
 #include "render/png.hpp"
@@ -48,7 +49,7 @@ int bed_main(const BedOptions& o) {
   const dem::BedSpec b = sim::bed_spec_of(spec);
   std::fprintf(stderr, "building bed: width %.4g m, height %.4g m, D_mean %.4g m, polydispersity %.3g, seed %llu\n",
                b.width, b.height, b.mean_diameter, b.polydispersity, (unsigned long long)b.seed);
-  auto bed = dem::build_bed(b);
+  auto bed = dem::build_bed(b, run_parts::bed_progress_printer());
   dem::write_bed(o.out, bed);
   std::fprintf(stderr, "bed: %zu grains, surface at %.4g m, settled in %.3g s simulated (%zu DEM steps), "
                "final max speed %.3g m/s -> %s\n", bed.disks.size(), bed.surface_height, bed.settle_time, bed.steps,

@@ -41,14 +41,16 @@ void check(const BedSpec& s) {
 
 // Runs until max speed < v_stop for hold_time; returns the time used.
 double relax(DemSolver& solver, const Disks& d, double dt, double v_stop, double hold_time,
-             double max_time, std::size_t& steps) {
+             double max_time, std::size_t& steps, int phase, const BedProgressFn& progress) {
   constexpr int kCheckEvery = 20;
   double t = 0, calm = 0;
   while (calm < hold_time) {
     for (int k = 0; k < kCheckEvery; ++k) solver.step(dt);
     steps += kCheckEvery;
     t += kCheckEvery * dt;
-    calm = max_speed(d) < v_stop ? calm + kCheckEvery * dt : 0.0;
+    const double vmax = max_speed(d);
+    calm = vmax < v_stop ? calm + kCheckEvery * dt : 0.0;
+    if (progress) progress({phase, t, vmax, v_stop, calm, hold_time, d.size(), steps});
     if (t > max_time)
       throw InstabilityError(
           "bed deposition did not settle: max grain speed " + std::to_string(max_speed(d)) +
@@ -61,7 +63,7 @@ double relax(DemSolver& solver, const Disks& d, double dt, double v_stop, double
 
 }  // namespace
 
-Bed build_bed(const BedSpec& spec) {
+Bed build_bed(const BedSpec& spec, const BedProgressFn& progress) {
   check(spec);
   const double d_min = min_diameter(spec.mean_diameter, spec.polydispersity);
   const double d_max = max_diameter(spec.mean_diameter, spec.polydispersity);
@@ -112,7 +114,7 @@ Bed build_bed(const BedSpec& spec) {
 
   {
     DemSolver solver(d, cfg);
-    bed.settle_time = relax(solver, d, dt, v_stop, spec.settle_hold_time, spec.max_time, bed.steps);
+    bed.settle_time = relax(solver, d, dt, v_stop, spec.settle_hold_time, spec.max_time, bed.steps, 1, progress);
   }
   std::vector<bool> drop(d.size());
   for (std::size_t i = 0; i < d.size(); ++i) drop[i] = d.y[i] > spec.height;
@@ -120,7 +122,7 @@ Bed build_bed(const BedSpec& spec) {
   {
     DemSolver solver(d, cfg);
     bed.settle_time +=
-        relax(solver, d, dt, v_stop, spec.settle_hold_time, spec.max_time, bed.steps);
+        relax(solver, d, dt, v_stop, spec.settle_hold_time, spec.max_time, bed.steps, 2, progress);
   }
   bed.final_max_speed = max_speed(d);
   for (std::size_t i = 0; i < d.size(); ++i) {

@@ -17,7 +17,9 @@
 //    removed, and the bed relaxes again (same criterion).
 // Deterministic for a seed (random.hpp) and for any thread count (DemSolver).
 // Cost: paper bed (0.263 x 0.08 m, ~2,400 grains) ~0.5 s of simulated time, ~4e4 steps.
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 
 #include "sim/dem/contact_params.hpp"
 #include "sim/dem/disks.hpp"
@@ -50,9 +52,24 @@ struct Bed {
   double final_max_speed = 0;  // m/s
 };
 
+// Where a deposition stands, for a progress line (a Table-1 bed of 1 mm grains, ~22,500 grains,
+// takes tens of minutes). Phase 1: the generated rows fall and settle; phase 2: the grains above
+// the target height removed, the rest settle again. Settled when the fastest grain stays below
+// stop_speed for hold_s of simulated time (calm_s so far).
+struct BedProgress {
+  int phase = 1;
+  double time_s = 0;  // simulated time of this phase
+  double max_speed = 0, stop_speed = 0;  // m/s
+  double calm_s = 0, hold_s = 0;
+  std::size_t grains = 0, steps = 0;  // steps: DEM steps of both phases so far
+};
+// Called every 20 DEM steps (the speed check); it should throttle itself (app/ prints every
+// few seconds of wall time). An empty function costs nothing.
+using BedProgressFn = std::function<void(const BedProgress&)>;
+
 // Throws InputError for a bad spec (width < 4 D_max, polydispersity < 1, ...), and
 // InstabilityError if the bed does not settle within max_time.
-Bed build_bed(const BedSpec& spec);
+Bed build_bed(const BedSpec& spec, const BedProgressFn& progress = {});
 
 // D_min and D_max for a mean diameter and polydispersity.
 double min_diameter(double mean_diameter, double polydispersity);

@@ -42,10 +42,10 @@ DiskSet from_bed(const dem::Bed& b, double hydraulic) {
   return d;
 }
 
-dem::Bed generate(const scene::SceneSpec& s) {
+dem::Bed generate(const scene::SceneSpec& s, const dem::BedProgressFn& progress) {
   const dem::BedSpec b = bed_spec_of(s);
   try {
-    return dem::build_bed(b);
+    return dem::build_bed(b, progress);
   } catch (const InstabilityError& e) {
     throw InstabilityError(std::string(kPhaseBedGeneration) + ": " + e.what());
   } catch (const InputError& e) {
@@ -76,7 +76,7 @@ dem::BedSpec bed_spec_of(const scene::SceneSpec& s) {
 
 // Fixed disks: [[obstacle]] entries keep their radius in the fluid (a cylinder is a cylinder);
 // beds (file or generated) are seen with the hydraulic radius factor * R (paper Table 1).
-DiskSet load_fixed_disks(const scene::SceneSpec& s) {
+DiskSet load_fixed_disks(const scene::SceneSpec& s, const dem::BedProgressFn& progress) {
   DiskSet d;
   for (auto& o : s.obstacles) {
     d.x.push_back(o.center.x);
@@ -92,7 +92,7 @@ DiskSet load_fixed_disks(const scene::SceneSpec& s) {
     bed = from_bed(dem::read_bed(where), hf);
     check_inside(s, bed, where, "obstacles.bed");
   } else if (s.grains.mean_diameter > 0 && !s.has(scene::Effect::Grains)) {
-    bed = from_bed(generate(s), hf);
+    bed = from_bed(generate(s, progress), hf);
   }
   for (std::size_t i = 0; i < bed.size(); ++i) {
     d.x.push_back(bed.x[i]);
@@ -103,7 +103,7 @@ DiskSet load_fixed_disks(const scene::SceneSpec& s) {
   return d;
 }
 
-DiskSet load_grains(const scene::SceneSpec& s) {
+DiskSet load_grains(const scene::SceneSpec& s, const dem::BedProgressFn& progress) {
   DiskSet d;
   const double hf = s.grains.hydraulic_radius_factor;
   if (!s.grains.bed_file.empty()) {
@@ -111,7 +111,7 @@ DiskSet load_grains(const scene::SceneSpec& s) {
     d = from_bed(dem::read_bed(where), hf);
     check_inside(s, d, where, "grains.bed");
   } else if (s.grains.mean_diameter > 0) {
-    d = from_bed(generate(s), hf);
+    d = from_bed(generate(s, progress), hf);
   }
   for (auto& g : s.grains.list) {
     d.x.push_back(g.center.x);

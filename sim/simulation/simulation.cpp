@@ -34,7 +34,7 @@ bool called_for(const StageInfo& st, const scene::SceneSpec& s) {
 // ---------------------------------------------------------------------------------------
 // [SECTION] Build
 // ---------------------------------------------------------------------------------------
-Simulation::Simulation(scene::SceneSpec spec) : spec_(std::move(spec)), impl_(std::make_unique<Impl>()) {
+Simulation::Simulation(scene::SceneSpec spec, const dem::BedProgressFn& bed_progress) : spec_(std::move(spec)), impl_(std::make_unique<Impl>()) {
   auto& I = *impl_;
   const auto& s = spec_;
   const bool fluid = s.has(Effect::Fluid), grains = s.has(Effect::Grains);
@@ -52,8 +52,8 @@ Simulation::Simulation(scene::SceneSpec spec) : spec_(std::move(spec)), impl_(st
     }
   }
   DiskSet moving;
-  if (s.has(Effect::Obstacles)) I.fixed = load_fixed_disks(s);
-  if (grains) moving = load_grains(s);
+  if (s.has(Effect::Obstacles)) I.fixed = load_fixed_disks(s, bed_progress);
+  if (grains) moving = load_grains(s, bed_progress);
   units::GrainRange gr = units::grain_range(s);
   auto widen = [&](const DiskSet& d) {
     for (double r : d.r) {

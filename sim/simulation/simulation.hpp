@@ -32,8 +32,9 @@ struct DiskSet {  // plain disk list in SI (fixed obstacles or initial grains)
 // Loads the disks a scene names: [[obstacle]] / obstacles.bed (fixed), [[grain]] / grains.bed /
 // generated bed (moving). Bed files are resolved relative to the scene file's folder first.
 // Throws InputError (file, line, what) for unreadable beds or disks outside the domain.
-DiskSet load_fixed_disks(const scene::SceneSpec& s);
-DiskSet load_grains(const scene::SceneSpec& s);
+// A generated bed is deposited here (dem::build_bed); `progress` sees the deposition.
+DiskSet load_fixed_disks(const scene::SceneSpec& s, const dem::BedProgressFn& progress = {});
+DiskSet load_grains(const scene::SceneSpec& s, const dem::BedProgressFn& progress = {});
 
 // The deposition a scene's generated bed is built with (width, height, sizes, seed, contact law,
 // settling criterion): one definition for the runs and `jeterosion bed`, so a bed written by the
@@ -64,7 +65,8 @@ std::uint64_t scene_fingerprint(const scene::SceneSpec& s);
 
 class Simulation {
  public:
-  explicit Simulation(scene::SceneSpec spec);
+  // bed_progress: sees the deposition of a generated bed (long for fine grains; app prints it).
+  explicit Simulation(scene::SceneSpec spec, const dem::BedProgressFn& bed_progress = {});
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;

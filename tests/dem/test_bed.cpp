@@ -122,6 +122,27 @@ TEST_CASE("bed builder is deterministic for a seed", "[unit]") {
   CHECK_FALSE(same_bits(c1.disks.r, c2.disks.r));
 }
 
+TEST_CASE("a deposition reports its progress: both phases, steps rising, the same bed", "[unit]") {
+  // `jeterosion bed` and `run` print these reports (a 1 mm Table-1 bed deposits for tens of
+  // minutes); watching must not change the bed.
+  std::vector<BedProgress> seen;
+  const Bed a = build_bed(small_spec(7), [&](const BedProgress& p) { seen.push_back(p); });
+  const Bed& b = small_bed();
+  CHECK(same_bits(a.disks.x, b.disks.x));
+  CHECK(same_bits(a.disks.y, b.disks.y));
+  REQUIRE(seen.size() >= 2);
+  CHECK(seen.front().phase == 1);
+  CHECK(seen.back().phase == 2);
+  CHECK(seen.back().steps == a.steps);
+  CHECK(seen.back().grains == a.disks.size());
+  CHECK(seen.back().max_speed < seen.back().stop_speed);  // settled: the last report is calm
+  CHECK(seen.back().calm_s >= seen.back().hold_s);
+  for (std::size_t i = 1; i < seen.size(); ++i) {
+    CHECK(seen[i].steps > seen[i - 1].steps);
+    CHECK(seen[i].phase >= seen[i - 1].phase);
+  }
+}
+
 TEST_CASE("1 and 2 OpenMP threads give identical bits", "[unit]") {
   // 3000 disks (above the serial cut-off of the loops), gravity, shear spring + rolling
   // friction, walls; 300 steps with Verlet rebuilds. Positions, velocities, spins must match.
