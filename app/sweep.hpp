@@ -109,9 +109,10 @@ bool case_is_final(const std::string& status, int exit_code);
 
 // Child processes of a study or a tradeoff ladder. child_environment: ours, minus MPI launcher
 // variables, with OMP_NUM_THREADS = threads. spawn: fork + exec with stdin from /dev/null,
-// stdout and stderr to log_path, default SIGINT/SIGTERM, and the child killed when we die.
+// stdout and stderr to log_path (appended to with append_log: a resumed case keeps its first
+// part), default SIGINT/SIGTERM, and the child killed when we die.
 std::vector<std::string> child_environment(int threads);
 pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const std::vector<std::string>& env,
-            const std::string& log_path);
+            const std::string& log_path, bool append_log = false);
 
 }  // namespace je::app

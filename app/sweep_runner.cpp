@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "app/run.hpp"
 #include "app/sweep_parts.hpp"
 #include "sim/io/json.hpp"
 
@@ -113,7 +114,7 @@ std::vector<std::string> child_environment(int threads) {
 // failure) its cases die with it, so a restarted sweep never races an orphaned run over the
 // same case folder. Only async-signal-safe calls between fork and exec.
 pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const std::vector<std::string>& env,
-            const std::string& log_path) {
+            const std::string& log_path, bool append_log) {
   std::vector<char*> argv, envp;
   argv.push_back(const_cast<char*>(exe.c_str()));
   for (auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -129,7 +130,7 @@ pid_t spawn(const std::string& exe, const std::vector<std::string>& args, const 
     if (getppid() != parent) _exit(137);
     int in = open("/dev/null", O_RDONLY);
     if (in >= 0) dup2(in, 0);
-    int lg = open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    int lg = open(log_path.c_str(), O_WRONLY | O_CREAT | (append_log ? O_APPEND : O_TRUNC), 0644);
     if (lg >= 0) { dup2(lg, 1); dup2(lg, 2); }
     struct sigaction sa {};
     sa.sa_handler = SIG_DFL;
@@ -177,20 +178,31 @@ std::vector<std::string> Runner::make_row(const Case& c, int exit_code, double w
 bool Runner::run(const std::vector<const Case*>& cases,
                  const std::function<void(const Case&, std::vector<std::string>)>& done,
                  const std::function<void()>& poll) {
-  struct Running { pid_t pid; const Case* c; std::chrono::steady_clock::time_point t0; };
+  struct Running { pid_t pid; const Case* c; std::chrono::steady_clock::time_point t0; bool resumed; };
   std::vector<Running> running;
+  std::vector<const Case*> clean;  // resumes refused (checkpoint of another scene, damaged): rerun from scratch
   std::size_t next = 0;
   bool forwarded = false;
   const std::size_t jobs = std::size_t(std::max(1, opt.jobs));
-  while ((next < cases.size() && !stop_requested()) || !running.empty()) {
-    while (!stop_requested() && running.size() < jobs && next < cases.size()) {
-      const Case& c = *cases[next++];
+  while (((next < cases.size() || !clean.empty()) && !stop_requested()) || !running.empty()) {
+    while (!stop_requested() && running.size() < jobs && (!clean.empty() || next < cases.size())) {
+      const bool retry = !clean.empty();
+      const Case& c = retry ? *clean.back() : *cases[next++];
+      if (retry) clean.pop_back();
+      // A case killed mid-run (Ctrl-C, a node lost, a session's end) goes on from its last
+      // checkpoint (`run --restart`, the same bits as a run never stopped: tests/app); a case
+      // without one, or whose checkpoint `run` refuses, is redone from a clean folder.
+      const std::string ck = case_dir(c) + "/checkpoints/latest.jeck";
       std::error_code ec;
-      fs::remove_all(case_dir(c), ec);  // a case killed mid-run is redone from a clean folder
+      const bool resume = !retry && fs::is_regular_file(ck, ec);
+      if (!resume) fs::remove_all(case_dir(c), ec);
       std::vector<std::string> args = {"run", study.base_scene, "--out", case_dir(c)};
       for (auto& o : case_overrides(study, c)) { args.push_back("--set"); args.push_back(o); }
-      args.insert(args.end(), {"--threads", std::to_string(opt.threads_per_case), "--force", "--quiet"});
-      running.push_back({spawn(exe, args, env, out + "/logs/" + c.id + ".log"), &c, std::chrono::steady_clock::now()});
+      args.insert(args.end(), {"--threads", std::to_string(opt.threads_per_case), "--quiet"});
+      if (resume) args.insert(args.end(), {"--restart", ck});
+      else args.push_back("--force");
+      running.push_back({spawn(exe, args, env, out + "/logs/" + c.id + ".log", resume), &c,
+                         std::chrono::steady_clock::now(), resume});
     }
     if (stop_requested() && !forwarded) {  // Ctrl-C reaches the children through the terminal; kill -INT does not
       for (auto& r : running) kill(r.pid, SIGINT);
@@ -204,9 +216,14 @@ bool Runner::run(const std::vector<const Case*>& cases,
         int code = WIFEXITED(st) ? WEXITSTATUS(st) : WIFSIGNALED(st) ? 128 + WTERMSIG(st) : 1;
         double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - running[i].t0).count();
         const Case& c = *running[i].c;
+        const bool resumed = running[i].resumed;
         running.erase(running.begin() + long(i));
         reaped = true;
-        if (stop_requested() && code != 0) continue;  // interrupted: not a result; redone on restart
+        if (stop_requested() && code != 0) continue;  // interrupted: not a result; resumed on restart
+        if (resumed && code == kBadInput) {  // the checkpoint was refused: the case starts again
+          clean.push_back(&c);
+          continue;
+        }
         done(c, make_row(c, code, wall));
       } else {
         ++i;

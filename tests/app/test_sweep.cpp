@@ -502,6 +502,61 @@ std::vector<std::vector<std::string>> strip_wall_time(const CsvTable& t) {
   return rows;
 }
 
+TEST_CASE("a case interrupted mid-run goes on from its checkpoint: the row of a straight run", "[integration]") {
+  if (!binary_supports("run")) {
+    WARN("skipped: " JE_BINARY " has no working 'run' subcommand yet");
+    return;
+  }
+  fs::path d = fresh_dir("resume");
+  const std::string base = kStudies + "/tiny_scene.toml";
+  write(d / "study.toml", "[study]\nname = \"r\"\nbase = \"" + base +
+                              "\"\nmetric = \"onset.time_s\"\n\n[grid]\n\"grains.restitution\" = [0.3]\n"
+                              "\"scene.seed\" = [1]\n\n[set]\n\"grains.friction\" = 0.4\n");
+  SweepOptions o;
+  o.study_file = (d / "study.toml").string();
+  o.jobs = 1;
+  o.exe = JE_BINARY;
+  o.quiet = true;
+  o.out_dir = (d / "straight").string();
+  REQUIRE(sweep_main(o) == 0);
+  const CsvTable a = CsvTable::read((d / "straight/results.csv").string());
+  REQUIRE(a.rows() == 1);
+  const std::string id = a.at(0)[0];
+
+  // The folder a case killed at half its duration leaves: its run's checkpoints (scene.duration
+  // may differ between a checkpoint and its restart) and no row in results.csv.
+  auto interrupted = [&](const std::string& out, const std::string& friction) {
+    const fs::path cdir = fs::path(out) / "cases" / id;
+    fs::create_directories(cdir.parent_path());
+    const std::string cmd = std::string(JE_BINARY) + " run " + base + " --out " + cdir.string() +
+                            " --set grains.restitution=0.3 --set scene.seed=1 --set grains.friction=" + friction +
+                            " --set scene.duration=0.025 --threads 1 --quiet > /dev/null 2>&1";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    REQUIRE(fs::exists(cdir / "checkpoints/latest.jeck"));
+  };
+  SECTION("the same scene: resumed from the checkpoint, same row as the straight run") {
+    o.out_dir = (d / "resumed").string();
+    interrupted(o.out_dir, "0.4");
+    REQUIRE(sweep_main(o) == 0);
+    const CsvTable b = CsvTable::read((d / "resumed/results.csv").string());
+    const std::string log = slurp(d / "resumed/logs" / (id + ".log"));
+    INFO(log);
+    CHECK(log.find("restart: from ") != std::string::npos);
+    CHECK(strip_wall_time(a) == strip_wall_time(b));
+  }
+  SECTION("a checkpoint of another scene: run refuses it, the case starts again from scratch") {
+    o.out_dir = (d / "refused").string();
+    interrupted(o.out_dir, "0.5");  // the study sets 0.4
+    REQUIRE(sweep_main(o) == 0);
+    const CsvTable b = CsvTable::read((d / "refused/results.csv").string());
+    const std::string log = slurp(d / "refused/logs" / (id + ".log"));
+    INFO(log);
+    CHECK(log.find("restart: from ") == std::string::npos);  // the clean rerun's log
+    CHECK(strip_wall_time(a) == strip_wall_time(b));
+  }
+  fs::remove_all(d);
+}
+
 // Runs `study` under mpirun -n 2 (the hidden worker below on each rank) into out; "" if fine,
 // else the reason (for SKIP / FAIL messages).
 std::string run_under_mpi(const std::string& study, const fs::path& out, const std::string& exe,
