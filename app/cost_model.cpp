@@ -67,6 +67,7 @@ CostInputs cost_inputs(const scene::SceneSpec& s) {
       const double n = 0.82 * s.lx * s.grains.bed_height / area;
       in.fixed_link_cells = n * std::numbers::pi * d * s.grains.hydraulic_radius_factor / s.dx;
       in.generated_grains = n;
+      in.generated_diameter = d;
     } else {
       in.fixed_link_cells = perimeter_cells(sim::load_fixed_disks(s).rh, s.dx);
     }
@@ -81,6 +82,7 @@ CostInputs cost_inputs(const scene::SceneSpec& s) {
       const double area = std::numbers::pi / 4 * (d * d + (dmax - dmin) * (dmax - dmin) / 12);
       in.grains = 0.82 * s.lx * s.grains.bed_height / area;
       in.generated_grains = in.grains;
+      in.generated_diameter = d;
       if (in.coupled) in.moving_link_cells = in.grains * std::numbers::pi * d * s.grains.hydraulic_radius_factor / s.dx;
     } else {
       auto g = sim::load_grains(s);
@@ -117,6 +119,14 @@ CostPrediction predict(const CostInputs& in, const CostCoefficients& c) {
   const double cc = it != c.c_cell.end() ? it->second : 0.0;
   p.stage_s["setup"] = c.t_setup;
   p.stage_s["bed"] = in.generated_grains * c.c_bed_grain;
+  // c_bed_grain is fitted to 3 mm Table-1 beds; finer beds settle far longer than linearly in
+  // their grains (more layers, and the last rattling grain sets the end; seed-dependent):
+  // measured on 2 cores, 2 mm beds 90-730 s against 33 s predicted, the 1 mm bed of seed 1 not
+  // settled after 59 min at 2 threads against 126 s predicted (2026-12-16).
+  if (in.generated_grains > 0 && in.generated_diameter > 0 && in.generated_diameter < 2.5e-3)
+    p.note = "the bed deposition estimate is fitted to 3 mm grains: beds of finer grains took 3-22x it (2 mm) and "
+             "more than 25x (1 mm, not finished after 59 min on 2 cores); deposit once with `jeterosion bed` and "
+             "pass the file as grains.bed";
   p.stage_s["settle"] = in.settle_steps * (in.grains * c.c_grain_dry + c.c_dem_step);
   if (in.fluid) {
     p.stage_s["lbm"] = in.steps * in.cells * cc;
@@ -300,7 +310,7 @@ std::string format_prediction(const CostPrediction& p) {
                 p.upper_bound ? "up to " : "", p.wall_s, stages.c_str(), p.memory_bytes * 1e-6,
                 p.data_memory_bytes * 1e-6, p.source.c_str(),
                 p.upper_bound ? "; the run may stop earlier (at onset or when steady)" : "");
-  return b;
+  return p.note.empty() ? std::string(b) : std::string(b) + "  note: " + p.note + "\n";
 }
 
 }  // namespace je::app

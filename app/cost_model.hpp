@@ -58,6 +58,7 @@ struct CostInputs {
   double contacts = 0;                // estimate: 3 per grain in a bed (folded into c_grain)
   double settle_steps = 0;            // DEM steps of grains.settle_time
   double generated_grains = 0;        // grains of a generated bed (built at start)
+  double generated_diameter = 0;      // its mean diameter (m)
   double frames = 0, pixels = 0;      // frames written, pixels per frame (all fields)
   double lattice_bytes = 0;           // the two populations arrays
   bool fluid = false, coupled = false, full_duration_bound = false;
@@ -82,6 +83,7 @@ struct CostPrediction {
   std::map<std::string, double> stage_s;  // lbm, fixed_links, moving_links, dem, frames, bed, settle, setup
   std::string source;                     // "built-in defaults (2 threads)" or the calibration file
   bool upper_bound = false;
+  std::string note;                       // where the model is known to be off (printed with it)
 };
 CostPrediction predict(const CostInputs& in, const CostCoefficients& c);
 inline constexpr double kLinkCacheBytes = 92e6;  // m = 1 + lattice bytes / kLinkCacheBytes

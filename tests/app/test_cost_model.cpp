@@ -103,6 +103,14 @@ TEST_CASE("Cost model: counts of shipped scenes", "[cost]") {
   // stop at onset: the prediction is an upper bound
   auto stop = cost_inputs(je::scene::load_scene(kScenes + "erosion_onset.toml", {"onset.stop_at_onset=true"}));
   CHECK(stop.full_duration_bound);
+  // the 3 mm bed's deposition is what c_bed_grain is fitted to: no caveat; a 1 mm bed is known
+  // to take far longer than the model's linear estimate, and the printed prediction says so
+  CHECK(predict(in, default_coefficients(2)).note.empty());
+  auto fine = cost_inputs(je::scene::load_scene(kScenes + "erosion_onset_paper.toml",
+                                                {"grains.bed=\"\"", "grains.mean_diameter=1e-3"}));
+  CHECK(fine.generated_diameter == 1e-3);
+  const std::string text = format_prediction(predict(fine, default_coefficients(2)));
+  CHECK(text.find("note: the bed deposition estimate is fitted to 3 mm grains") != std::string::npos);
 }
 
 TEST_CASE("Cost model: calibration is written where the user's data lives and read back", "[cost]") {
