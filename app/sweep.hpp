@@ -18,7 +18,9 @@
 //                   warning when no OpenGL context can be created).
 //   cases/<id>/     the run's own output; logs/<id>.log its stdout + stderr.
 // Restart: cases already in results.csv with status ok, or failed with exit 2 (bad input) or
-// 3 (instability), are kept; every other case is (re)run from a clean folder.
+// 3 (instability), are kept; every other case goes on from its last checkpoint
+// (cases/<id>/checkpoints/latest.jeck, `run --restart`, log appended) or, without one or when
+// `run` refuses it (exit 2), is (re)run from a clean folder.
 // Cost of the driver itself: one fork/exec per case and a CSV rewrite per finished case
 // (microseconds against runs of seconds to hours).
 #include <sys/types.h>
