@@ -2,6 +2,7 @@
 #include "sim/scene/write.hpp"
 
 #include <filesystem>
+#include <utility>
 
 #include "sim/scene/keys.hpp"
 
@@ -16,34 +17,38 @@ std::string resolved_bed_path(const SceneSpec& s, const std::string& file) {
   return fs::absolute(p).lexically_normal().string();
 }
 
-namespace {
-
-std::string value_text(const Key& k, Value v) {
-  if (auto* p = std::get_if<Pick>(&v)) p->name = k.choices.at(std::size_t(p->index));
-  return toml_text(v);
+void walk_values(const SceneSpec& s, const std::function<void(const SectionInfo&, std::size_t)>& entry,
+                 const std::function<void(const SectionInfo&, std::size_t, const Key&, Value)>& key) {
+  for (const auto& sec : section_table()) {
+    if (!section_allowed(s, sec.name)) continue;
+    const std::size_t n = entry_count(s, sec.name);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (entry) entry(sec, i);
+      for (const auto& k : key_table()) {
+        if (sec.name != std::string(k.section)) continue;
+        auto v = k.get(s, i);
+        if (!v) continue;
+        if (auto* p = std::get_if<Pick>(&*v)) p->name = k.choices.at(std::size_t(p->index));
+        key(sec, i, k, std::move(*v));
+      }
+    }
+  }
 }
-
-}  // namespace
 
 std::string write_scene(const SceneSpec& s) {
   std::string out = "# Resolved scene: every key with the value the run used (defaults filled";
   out += s.overrides.empty() ? "" : ", --set overrides applied";
   out += ").\n# Written by jeterosion from " + s.file + "; `jeterosion run` on this file repeats the run.\n";
-  for (const auto& sec : section_table()) {
-    if (!section_allowed(s, sec.name)) continue;
-    const std::size_t n = entry_count(s, sec.name);
-    for (std::size_t i = 0; i < n; ++i) {
-      out += sec.array ? "\n[[" + std::string(sec.name) + "]]\n" : "\n[" + std::string(sec.name) + "]\n";
-      for (const auto& k : key_table()) {
-        if (sec.name != std::string(k.section)) continue;
-        auto v = k.get(s, i);
-        if (!v) continue;
+  walk_values(
+      s,
+      [&](const SectionInfo& sec, std::size_t) {
+        out += sec.array ? "\n[[" + std::string(sec.name) + "]]\n" : "\n[" + std::string(sec.name) + "]\n";
+      },
+      [&](const SectionInfo&, std::size_t, const Key& k, Value v) {
         if (k.type == KeyType::String && (k.dotted() == "grains.bed" || k.dotted() == "obstacles.bed"))
-          v = resolved_bed_path(s, std::get<std::string>(*v));
-        out += std::string(k.name) + " = " + value_text(k, *v) + "\n";
-      }
-    }
-  }
+          v = resolved_bed_path(s, std::get<std::string>(v));
+        out += std::string(k.name) + " = " + toml_text(v) + "\n";
+      });
   return out;
 }
 

@@ -4,8 +4,8 @@
 //
 // FILE: "JECHECKPOINT\n", format version, scene fingerprint, lattice size and precision, grain
 // and fixed-disk counts, time and step, the scene's key lines (all read before any state is
-// touched, for the refusal messages, which name the keys that differ), the driver's bytes, the state (Archive, sim/io/checkpoint.hpp), and an FNV-1a
-// checksum of everything before it. Cost: one copy of the state into memory and one file
+// touched, for the refusal messages, which name the keys that differ), the driver's bytes, the
+// state (Archive, sim/io/checkpoint.hpp), and an FNV-1a checksum of everything before it. Cost: one copy of the state into memory and one file
 // write: for a lattice 9 x (nx + 2)(ny + 2) x sizeof(T) bytes of populations, plus about 2-3 kB
 // per grain (its contacts, cover cells and links); `check` states the size for a scene.
 #include <chrono>
@@ -18,7 +18,7 @@
 #include "sim/io/checkpoint.hpp"
 #include "sim/io/files.hpp"
 #include "sim/probe/first_motion.hpp"
-#include "sim/scene/keys.hpp"
+#include "sim/scene/write.hpp"
 #include "sim/simulation/simulation.hpp"
 #include "sim/simulation/simulation_impl.hpp"
 
@@ -65,19 +65,11 @@ bool may_differ(const std::string& key) {
 
 std::string restart_keys(const scene::SceneSpec& s) {
   std::string out;
-  for (const auto& sec : scene::section_table()) {
-    if (!scene::section_allowed(s, sec.name)) continue;
-    const std::size_t n = scene::entry_count(s, sec.name);
-    for (std::size_t i = 0; i < n; ++i)
-      for (const auto& k : scene::key_table()) {
-        if (sec.name != std::string(k.section) || may_differ(k.dotted())) continue;
-        auto v = k.get(s, i);
-        if (!v) continue;
-        if (auto* p = std::get_if<scene::Pick>(&*v)) p->name = k.choices.at(std::size_t(p->index));
-        out += std::string(sec.name) + (sec.array ? "[" + std::to_string(i + 1) + "]." : ".") + k.name + " = " +
-               scene::toml_text(*v) + "\n";
-      }
-  }
+  scene::walk_values(s, {}, [&](const scene::SectionInfo& sec, std::size_t i, const scene::Key& k, scene::Value v) {
+    if (may_differ(k.dotted())) return;
+    out += std::string(sec.name) + (sec.array ? "[" + std::to_string(i + 1) + "]." : ".") + k.name + " = " +
+           scene::toml_text(v) + "\n";
+  });
   return out;
 }
 

@@ -509,9 +509,7 @@ TEST_CASE("a case interrupted mid-run goes on from its checkpoint: the row of a 
   }
   fs::path d = fresh_dir("resume");
   const std::string base = kStudies + "/tiny_scene.toml";
-  write(d / "study.toml", "[study]\nname = \"r\"\nbase = \"" + base +
-                              "\"\nmetric = \"onset.time_s\"\n\n[grid]\n\"grains.restitution\" = [0.3]\n"
-                              "\"scene.seed\" = [1]\n\n[set]\n\"grains.friction\" = 0.4\n");
+  write(d / "study.toml", tiny_study("0.3", "1"));  // one case: restitution 0.3, seed 1, friction 0.4
   SweepOptions o;
   o.study_file = (d / "study.toml").string();
   o.jobs = 1;
