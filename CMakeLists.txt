@@ -142,12 +142,32 @@ if(JE_BUILD_TESTS)
         catch_discover_tests(test_${mod} WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
           TEST_SPEC "~[studies]~[slow]~[.]"
           PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT ${_timeout} LABELS fast)
-        catch_discover_tests(test_${mod} WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
-          TEST_SPEC "[slow]"
-          PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT ${_timeout} LABELS slow)
-        catch_discover_tests(test_${mod} WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
-          TEST_SPEC "[studies]"
-          PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT ${_timeout} LABELS study)
+        # The slow / study discoveries only for folders whose sources carry the tag (Catch's
+        # discovery warns "contains no tests" for an empty spec); the test sources are configure
+        # dependencies, so a folder's first [slow] test re-runs CMake and is found.
+        set(_has_slow FALSE)
+        set(_has_studies FALSE)
+        foreach(_f ${_tsrc})
+          set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_f})
+          file(STRINGS ${_f} _hit REGEX "\\[slow\\]")
+          if(_hit)
+            set(_has_slow TRUE)
+          endif()
+          file(STRINGS ${_f} _hit REGEX "\\[studies\\]")
+          if(_hit)
+            set(_has_studies TRUE)
+          endif()
+        endforeach()
+        if(_has_slow)
+          catch_discover_tests(test_${mod} WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+            TEST_SPEC "[slow]"
+            PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT ${_timeout} LABELS slow)
+        endif()
+        if(_has_studies)
+          catch_discover_tests(test_${mod} WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+            TEST_SPEC "[studies]"
+            PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT ${_timeout} LABELS study)
+        endif()
       endif()
     endif()
   endforeach()
