@@ -111,6 +111,11 @@ int main(int argc, char** argv) {
   s->add_option("--jobs", sw.jobs, "cases run in parallel (default 1)")->check(CLI::Range(1, 1024));
   s->add_option("--threads", sw.threads_per_case, "OpenMP threads per case (default 1)")->check(thread_count());
   s->add_flag("--force", sw.force, "start the study afresh (default: resume)");
+  s->add_option("--progress-every", sw.progress_every,
+                "seconds between status lines of the running cases, read from their progress.json "
+                "(default 60; 0: none)")
+      ->check(CLI::Range(0.0, 1e6));
+  s->add_flag("--quiet", sw.quiet, "no per-case lines (finished cases, status of the running ones)");
 
   je::app::TradeoffOptions tr;
   auto* t = app.add_subcommand("tradeoff", "Accuracy versus time on a scene: a resolution ladder (cells per grain or "

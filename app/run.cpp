@@ -204,10 +204,24 @@ int run_main(const RunOptions& o) {
   // One output: the guard first (an instability found here throws before anything of this state
   // is written, so frames, snapshots and series stop at the last good output), then the series
   // row (appended to series/*.csv at once), snapshots and frames.
+  const bool restarted = !o.restart.empty();
+  // RUNDIR/progress.json at every output: where a run without a terminal (a study's case,
+  // --quiet, a batch job) stands; `jeterosion sweep` prints it for its running cases.
+  auto write_progress = [&]() {
+    io::Json p = io::Json::object();
+    p["simulated_time_s"] = sim->time();
+    p["duration_s"] = spec.duration;
+    p["steps"] = sim->steps();
+    p["wall_s"] = now_s() - t0;
+    if (!spec.inlets.empty()) p["inlet_velocity_m_per_s"] = sim->inlet_velocity();
+    p["restarted"] = restarted;
+    io::write_file_atomic(out + "/progress.json", io::to_text(p));
+  };
   auto output = [&]() {
     if (spec.has(scene::Effect::Fluid)) sim->check_health();
     sim->sample_series();
     series_files.sync(out, sim->series());
+    write_progress();
     if (spec.output.snapshots || spec.output.vtk) {
       FrameView v = sim->view();
       char name[256];
@@ -226,7 +240,6 @@ int run_main(const RunOptions& o) {
   };
   Checkpoints checkpoints;
   checkpoints.enabled = o.checkpoints;
-  const bool restarted = !o.restart.empty();
   if (restarted) {
     frames.index = restored.frame_index;
     frames.last_steps = restored.last_frame_steps;
@@ -292,6 +305,7 @@ int run_main(const RunOptions& o) {
     }
   }
   prog.update(*sim, true);
+  write_progress();  // the last state, also after a stop between two outputs
   const double wall = now_s() - t0;
   if (code != kUnstable) announce_onset();  // stopped at onset between two outputs
 

@@ -9,7 +9,6 @@
 #include <memory>
 #include <thread>
 
-#include <CLI/CLI.hpp>
 
 #include "app/sweep_parts.hpp"
 #include "sim/core/core.hpp"
@@ -122,26 +121,6 @@ int sweep_main(const SweepOptions& opt) {
     return 1;
   }
   return 0;
-}
-
-// ---------------------------------------------------------------------------------------
-// [SECTION] CLI
-// ---------------------------------------------------------------------------------------
-CLI::App* add_sweep_command(CLI::App& app, int* exit_code) {
-  auto opt = std::make_shared<SweepOptions>();
-  auto* cmd = app.add_subcommand("sweep", "Run a parametric study (grid of --set overrides over a base scene)");
-  cmd->add_option("study", opt->study_file, "Study file (TOML: [study], [grid], [set])")->required();
-  cmd->add_option("--out", opt->out_dir, "Output folder (default out/<study name>)");
-  cmd->add_option("--jobs,-j", opt->jobs, "Cases run at once (per MPI rank under mpirun)")->check(CLI::PositiveNumber);
-  cmd->add_option("--threads", opt->threads_per_case, "OpenMP threads per case")->check(CLI::PositiveNumber);
-  cmd->add_flag("--force", opt->force, "Discard earlier results in the output folder and run every case again");
-  cmd->add_option("--exe", opt->exe, "jeterosion binary that runs the cases (default: this one)");
-  cmd->add_flag("--quiet", opt->quiet, "No per-case progress lines");
-  cmd->callback([opt, exit_code] {
-    int rc = sweep_main(*opt);
-    if (exit_code) *exit_code = rc;
-  });
-  return cmd;
 }
 
 }  // namespace je::app

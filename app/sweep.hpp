@@ -31,10 +31,6 @@
 
 #include "sim/io/files.hpp"
 
-namespace CLI {
-class App;
-}
-
 namespace je::app {
 
 using io::CsvTable;  // results.csv, summary.csv: the one table type (sim/io/files.hpp)
@@ -47,6 +43,7 @@ struct SweepOptions {
   bool force = false;         // discard earlier results in out_dir and run every case again
   std::string exe;            // jeterosion binary that runs the cases; default /proc/self/exe
   bool quiet = false;         // no per-case progress lines
+  double progress_every = 60; // seconds between status lines of the running cases (0: none)
 };
 
 // Runs the whole study. Exit codes: 0 every case ok, 1 some case failed (recorded in
@@ -56,9 +53,6 @@ struct SweepOptions {
 // JE_HAVE_MPI only) cases are dealt round-robin to the ranks; rank 0 writes every file.
 int sweep_main(const SweepOptions& opt);
 
-// Registers `sweep STUDY.toml [--out DIR] [--jobs N] [--threads N] [--force] [--exe PATH]
-// [--quiet]` on `app`; its callback runs sweep_main and stores the exit code in *exit_code.
-CLI::App* add_sweep_command(CLI::App& app, int* exit_code);
 
 // ---- study model (public for tests) ----
 
@@ -98,6 +92,12 @@ std::string grid_value_label(const std::string& toml_text);  // "\"bgk\"" -> bgk
 // Result keys always given a column (absent from a run's summary.json: "nan").
 extern const std::vector<std::string> kResultKeys;
 std::vector<std::string> result_columns(const Study& s);
+
+// One status line of a running case from RUNDIR/progress.json (`run` writes it at every
+// output): "running ID: t = 4.2 / 60 s simulated (7.0 %), inlet 0.321 m/s, 1234 s wall";
+// empty when the case has written none yet (or it cannot be read). `wall_s`: the case's wall
+// time so far as the sweep counts it (this launch).
+std::string progress_line(const std::string& id, const std::string& run_dir, double wall_s);
 
 // A finished run's results, read from its summary.json (nlohmann-json), as flat text by key:
 // "status" ("done" for every normal end, exit code 0; otherwise summary.json's status),

@@ -92,6 +92,28 @@ std::map<std::string, std::string> read_run_results(const std::string& run_dir) 
   return m;
 }
 
+std::string progress_line(const std::string& id, const std::string& run_dir, double wall_s) {
+  const std::string path = run_dir + "/progress.json";
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return "";
+  io::Json j;
+  try {
+    j = io::read_json(path);
+  } catch (const std::exception&) {
+    return "";
+  }
+  const double t = io::number_at(j, "/simulated_time_s"), d = io::number_at(j, "/duration_s");
+  if (!std::isfinite(t) || !std::isfinite(d) || d <= 0) return "";
+  char b[512];
+  int n = std::snprintf(b, sizeof b, "running %s: t = %.4g / %.4g s simulated (%.1f %%)", id.c_str(), t, d,
+                        100 * t / d);
+  const double u = io::number_at(j, "/inlet_velocity_m_per_s");
+  if (std::isfinite(u) && n > 0 && n < int(sizeof b))
+    n += std::snprintf(b + n, sizeof b - std::size_t(n), ", inlet %.4g m/s", u);
+  if (n > 0 && n < int(sizeof b)) std::snprintf(b + n, sizeof b - std::size_t(n), ", %.0f s wall", wall_s);
+  return b;
+}
+
 // ---------------------------------------------------------------------------------------
 // [SECTION] Child processes
 // ---------------------------------------------------------------------------------------
@@ -184,6 +206,7 @@ bool Runner::run(const std::vector<const Case*>& cases,
   std::size_t next = 0;
   bool forwarded = false;
   const std::size_t jobs = std::size_t(std::max(1, opt.jobs));
+  auto last_status = std::chrono::steady_clock::now();
   while (((next < cases.size() || !clean.empty()) && !stop_requested()) || !running.empty()) {
     while (!stop_requested() && running.size() < jobs && (!clean.empty() || next < cases.size())) {
       const bool retry = !clean.empty();
@@ -228,6 +251,18 @@ bool Runner::run(const std::vector<const Case*>& cases,
       } else {
         ++i;
       }
+    }
+    // where the running cases stand (multi-hour cases say nothing else until they end)
+    const auto now = std::chrono::steady_clock::now();
+    if (!opt.quiet && opt.progress_every > 0 && !running.empty() &&
+        std::chrono::duration<double>(now - last_status).count() >= opt.progress_every) {
+      last_status = now;
+      for (const auto& r : running) {
+        const std::string line =
+            progress_line(r.c->id, case_dir(*r.c), std::chrono::duration<double>(now - r.t0).count());
+        if (!line.empty()) std::printf("  %s%s\n", line.c_str(), r.resumed ? " (resumed from its checkpoint)" : "");
+      }
+      std::fflush(stdout);
     }
     if (poll) poll();
     if (!reaped) std::this_thread::sleep_for(std::chrono::milliseconds(20));

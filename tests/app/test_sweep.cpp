@@ -23,6 +23,7 @@
 #include "app/study_plots.hpp"
 #include "app/sweep.hpp"
 #include "sim/core/core.hpp"
+#include "sim/io/json.hpp"
 
 namespace fs = std::filesystem;
 using namespace je::app;
@@ -485,8 +486,32 @@ TEST_CASE("tiny real study with --jobs 2 runs every case with jeterosion run", "
   for (auto& r : t.cells()) {
     CHECK(cell(t, r, "status") == "ok");
     CHECK(std::stod(cell(t, r, "steps")) > 0);
+    // progress.json (the status lines' source) holds the run's last state: its end
+    const fs::path rd = d / "out/cases" / r[0];
+    const je::io::Json p = je::io::read_json((rd / "progress.json").string());
+    const je::io::Json sum = je::io::read_json((rd / "summary.json").string());
+    CHECK(je::io::number_at(p, "/simulated_time_s") == je::io::number_at(sum, "/simulated_time_s"));
+    CHECK(je::io::number_at(p, "/steps") == std::stod(cell(t, r, "steps")));
+    const std::string line = progress_line(r[0], rd.string(), 12.0);
+    CHECK(line.find("running " + r[0] + ": t = ") == 0);
+    CHECK(line.find(" s simulated (100.0 %)") != std::string::npos);
+    CHECK(line.find(", 12 s wall") != std::string::npos);
   }
   CHECK(fs::exists(d / "out/summary.csv"));
+  fs::remove_all(d);
+}
+
+TEST_CASE("a running case's status line comes from its progress.json; none without one", "[unit]") {
+  fs::path d = fresh_dir("progress");
+  CHECK(progress_line("c000", d.string(), 5).empty());  // nothing written yet
+  write(d / "progress.json", R"({"simulated_time_s": 4.2, "duration_s": 60.0, "steps": 1000,
+    "wall_s": 30.0, "inlet_velocity_m_per_s": 0.321, "restarted": false})");
+  CHECK(progress_line("c000", d.string(), 1234.4) ==
+        "running c000: t = 4.2 / 60 s simulated (7.0 %), inlet 0.321 m/s, 1234 s wall");
+  write(d / "progress.json", R"({"simulated_time_s": 0.5, "duration_s": 2.0})");  // no inlet
+  CHECK(progress_line("c001", d.string(), 0) == "running c001: t = 0.5 / 2 s simulated (25.0 %), 0 s wall");
+  write(d / "progress.json", R"({"simulated_time_s": 0.5, "dur)");  // torn: no line, no throw
+  CHECK(progress_line("c002", d.string(), 0).empty());
   fs::remove_all(d);
 }
 
