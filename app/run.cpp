@@ -214,6 +214,10 @@ int run_main(const RunOptions& o) {
     p["steps"] = sim->steps();
     p["wall_s"] = now_s() - t0;
     if (!spec.inlets.empty()) p["inlet_velocity_m_per_s"] = sim->inlet_velocity();
+    if (const auto l = sim->onset_leader(); l.progress >= 0) {  // how near the onset is
+      p["onset_leader_grain_id"] = l.grain;
+      p["onset_leader_progress"] = l.progress;
+    }
     p["restarted"] = restarted;
     io::write_file_atomic(out + "/progress.json", io::to_text(p));
   };

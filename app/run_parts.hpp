@@ -90,14 +90,18 @@ struct Progress {
     // kEtaFrom of the run on, "--" before.
     char eta[32] = "--";
     if (frac >= kEtaFrom) std::snprintf(eta, sizeof eta, "%.0f s", el * (1 - frac) / frac);
+    // onset scenes: how near the leading candidate is to the threshold (100 %: it moved)
+    char lead[48] = "";
+    if (const auto l = s.onset_leader(); l.progress >= 0)
+      std::snprintf(lead, sizeof lead, "%sonset lead %.0f %%", tty ? "  " : ", ", 100 * std::min(l.progress, 1.0));
     if (tty) {
       int w = 30, k = int(frac * w);
-      std::fprintf(stderr, "\r  [%.*s%*s] %5.1f%%  t = %.4g s  %.0f steps/s  %.1f MLUPS  ETA %s   ", k,
-                   "##############################", w - k, "", 100 * frac, s.time(), sps, mlups, eta);
+      std::fprintf(stderr, "\r  [%.*s%*s] %5.1f%%  t = %.4g s  %.0f steps/s  %.1f MLUPS%s  ETA %s   ", k,
+                   "##############################", w - k, "", 100 * frac, s.time(), sps, mlups, lead, eta);
       if (final) std::fprintf(stderr, "\n");
     } else {
-      std::fprintf(stderr, "  t = %.4g / %.4g s (%.1f%%), step %llu, %.0f steps/s, %.1f MLUPS, ETA %s\n", s.time(),
-                   s.spec().duration, 100 * frac, (unsigned long long)s.steps(), sps, mlups, eta);
+      std::fprintf(stderr, "  t = %.4g / %.4g s (%.1f%%), step %llu, %.0f steps/s, %.1f MLUPS%s, ETA %s\n", s.time(),
+                   s.spec().duration, 100 * frac, (unsigned long long)s.steps(), sps, mlups, lead, eta);
     }
   }
   static constexpr double kEtaFrom = 0.03;

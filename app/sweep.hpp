@@ -94,7 +94,8 @@ extern const std::vector<std::string> kResultKeys;
 std::vector<std::string> result_columns(const Study& s);
 
 // One status line of a running case from RUNDIR/progress.json (`run` writes it at every
-// output): "running ID: t = 4.2 / 60 s simulated (7.0 %), inlet 0.321 m/s, 1234 s wall";
+// output): "running ID: t = 4.2 / 60 s simulated (7.0 %), inlet 0.321 m/s, leading grain 2435
+// at 63 % of the onset threshold, 1234 s wall" (inlet and leader where the run has them);
 // empty when the case has written none yet (or it cannot be read). `wall_s`: the case's wall
 // time so far as the sweep counts it (this launch).
 std::string progress_line(const std::string& id, const std::string& run_dir, double wall_s);

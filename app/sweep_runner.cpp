@@ -110,6 +110,11 @@ std::string progress_line(const std::string& id, const std::string& run_dir, dou
   const double u = io::number_at(j, "/inlet_velocity_m_per_s");
   if (std::isfinite(u) && n > 0 && n < int(sizeof b))
     n += std::snprintf(b + n, sizeof b - std::size_t(n), ", inlet %.4g m/s", u);
+  const double lp = io::number_at(j, "/onset_leader_progress"), lg = io::number_at(j, "/onset_leader_grain_id");
+  if (std::isfinite(lp) && std::isfinite(lg) && n > 0 && n < int(sizeof b))
+    n += lp >= 1 ? std::snprintf(b + n, sizeof b - std::size_t(n), ", leading grain %.0f past the onset threshold", lg)
+                 : std::snprintf(b + n, sizeof b - std::size_t(n), ", leading grain %.0f at %.0f %% of the onset threshold",
+                                 lg, 100 * lp);
   if (n > 0 && n < int(sizeof b)) std::snprintf(b + n, sizeof b - std::size_t(n), ", %.0f s wall", wall_s);
   return b;
 }

@@ -149,6 +149,17 @@ void Analysis::record_leading_candidates(double t) {
   for (std::size_t r = 0; r < keep; ++r) leading_.push_back(p[r]);
 }
 
+Analysis::Leader Analysis::onset_leader() const {
+  Leader best;
+  if (!onset_ || last_onset_check_ < 0) return best;
+  for (std::size_t k = 0; k < cand_.size(); ++k) {
+    const std::size_t i = cand_[k];
+    const double p = std::hypot(cx_[k] - sx_[i], cy_[k] - sy_[i]) / (s_.onset.threshold * 2 * sr_[i]);
+    if (p > best.progress) best = {p, i};  // first of equals: the lowest candidate index
+  }
+  return best;
+}
+
 std::vector<std::size_t> Analysis::mover_ids() const {
   std::vector<std::size_t> v;
   if (onset_)

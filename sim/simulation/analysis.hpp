@@ -54,6 +54,14 @@ class Analysis {
 
   void sample(const SeriesSample& smp);
   bool update_onset(double t, const double* x, const double* y, double inlet_velocity);
+  // The candidate nearest the threshold at the last onset check: displacement / (threshold x
+  // its own diameter) (>= 1: it moved) and its grain id; progress < 0 before the first check or
+  // without candidates. O(candidates): for progress reports at output cadence.
+  struct Leader {
+    double progress = -1;
+    std::size_t grain = 0;
+  };
+  Leader onset_leader() const;
   std::vector<std::size_t> mover_ids() const;
   std::vector<double> mover_times() const;  // s, onset time of each of mover_ids() (same order)
   const std::vector<std::size_t>& surface_fixed() const { return surface_fixed_; }    // for frames

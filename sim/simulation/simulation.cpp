@@ -278,6 +278,13 @@ double Simulation::inlet_velocity() const {
   return u;
 }
 
+Simulation::OnsetLeader Simulation::onset_leader() const {
+  const auto& I = *impl_;
+  if (!I.analysis) return {};
+  const auto l = I.analysis->onset_leader();
+  return {l.progress, l.grain};
+}
+
 std::string Simulation::fluid_health() const {
   auto& I = *impl_;
   if (!I.fluid) return {};

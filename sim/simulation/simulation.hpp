@@ -111,6 +111,13 @@ class Simulation {
   const std::vector<std::pair<std::string, double>>& scalars() const;
 
   double inlet_velocity() const;        // current peak inlet velocity (m/s), 0 if none
+  // The onset candidate nearest the threshold at the last onset check (Analysis::onset_leader):
+  // progress = displacement / (threshold x its diameter), < 0 when there is none yet.
+  struct OnsetLeader {
+    double progress = -1;
+    std::size_t grain = 0;
+  };
+  OnsetLeader onset_leader() const;
   std::map<std::string, std::size_t> bytes_by_module() const;
   std::vector<std::string> warnings() const;
 

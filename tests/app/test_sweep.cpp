@@ -492,6 +492,8 @@ TEST_CASE("tiny real study with --jobs 2 runs every case with jeterosion run", "
     const je::io::Json sum = je::io::read_json((rd / "summary.json").string());
     CHECK(je::io::number_at(p, "/simulated_time_s") == je::io::number_at(sum, "/simulated_time_s"));
     CHECK(je::io::number_at(p, "/steps") == std::stod(cell(t, r, "steps")));
+    // the leading onset candidate: past the threshold once a grain has moved
+    if (cell(t, r, "onset.moved") == "1") CHECK(je::io::number_at(p, "/onset_leader_progress") >= 1.0);
     const std::string line = progress_line(r[0], rd.string(), 12.0);
     CHECK(line.find("running " + r[0] + ": t = ") == 0);
     CHECK(line.find(" s simulated (100.0 %)") != std::string::npos);
@@ -508,6 +510,14 @@ TEST_CASE("a running case's status line comes from its progress.json; none witho
     "wall_s": 30.0, "inlet_velocity_m_per_s": 0.321, "restarted": false})");
   CHECK(progress_line("c000", d.string(), 1234.4) ==
         "running c000: t = 4.2 / 60 s simulated (7.0 %), inlet 0.321 m/s, 1234 s wall");
+  write(d / "progress.json", R"({"simulated_time_s": 4.2, "duration_s": 60.0, "inlet_velocity_m_per_s": 0.321,
+    "onset_leader_grain_id": 2435, "onset_leader_progress": 0.634})");
+  CHECK(progress_line("c000", d.string(), 7) == "running c000: t = 4.2 / 60 s simulated (7.0 %), inlet 0.321 m/s, "
+                                                 "leading grain 2435 at 63 % of the onset threshold, 7 s wall");
+  write(d / "progress.json", R"({"simulated_time_s": 5.0, "duration_s": 60.0, "onset_leader_grain_id": 7,
+    "onset_leader_progress": 1.2})");
+  CHECK(progress_line("c000", d.string(), 7) ==
+        "running c000: t = 5 / 60 s simulated (8.3 %), leading grain 7 past the onset threshold, 7 s wall");
   write(d / "progress.json", R"({"simulated_time_s": 0.5, "duration_s": 2.0})");  // no inlet
   CHECK(progress_line("c001", d.string(), 0) == "running c001: t = 0.5 / 2 s simulated (25.0 %), 0 s wall");
   write(d / "progress.json", R"({"simulated_time_s": 0.5, "dur)");  // torn: no line, no throw
