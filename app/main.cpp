@@ -116,6 +116,9 @@ int main(int argc, char** argv) {
                 "(default 60; 0: none)")
       ->check(CLI::Range(0.0, 1e6));
   s->add_flag("--quiet", sw.quiet, "no per-case lines (finished cases, status of the running ones)");
+  s->add_flag("--status", sw.status,
+              "print where the study in --out stands (each case: finished, its progress, or not started) and run "
+              "nothing");
 
   je::app::TradeoffOptions tr;
   auto* t = app.add_subcommand("tradeoff", "Accuracy versus time on a scene: a resolution ladder (cells per grain or "

@@ -39,6 +39,11 @@ int sweep_main(const SweepOptions& opt) {
   if (mpi.max_all(bad)) return 2;
 
   const std::string out = opt.out_dir.empty() ? "out/" + study.name : opt.out_dir;
+  if (opt.status) {  // read only: no lock, nothing written
+    if (root)
+      for (auto& l : study_status(study, cases, out)) std::printf("%s\n", l.c_str());
+    return 0;
+  }
   std::string exe = opt.exe.empty() ? fs::read_symlink("/proc/self/exe").string() : opt.exe;
   if (!opt.exe.empty() && access(exe.c_str(), X_OK) != 0) {
     if (root) std::fprintf(stderr, "--exe: -: '%s' is not an executable file\n", exe.c_str());

@@ -44,6 +44,7 @@ struct SweepOptions {
   std::string exe;            // jeterosion binary that runs the cases; default /proc/self/exe
   bool quiet = false;         // no per-case progress lines
   double progress_every = 60; // seconds between status lines of the running cases (0: none)
+  bool status = false;        // print where the study in out_dir stands and run nothing
 };
 
 // Runs the whole study. Exit codes: 0 every case ok, 1 some case failed (recorded in
@@ -97,7 +98,7 @@ std::vector<std::string> result_columns(const Study& s);
 // output): "running ID: t = 4.2 / 60 s simulated (7.0 %), inlet 0.321 m/s, leading grain 2435
 // at 63 % of the onset threshold, 1234 s wall" (inlet and leader where the run has them);
 // empty when the case has written none yet (or it cannot be read). `wall_s`: the case's wall
-// time so far as the sweep counts it (this launch).
+// time so far as the sweep counts it (this launch); < 0: the file's own (its run's process).
 std::string progress_line(const std::string& id, const std::string& run_dir, double wall_s);
 
 // A finished run's results, read from its summary.json (nlohmann-json), as flat text by key:
@@ -106,6 +107,11 @@ std::string progress_line(const std::string& id, const std::string& run_dir, dou
 // summary.json "scalars" ("onset.time_s", ...; null: "nan"). {} if the file is missing or
 // not JSON (a case killed before it wrote its summary).
 std::map<std::string, std::string> read_run_results(const std::string& run_dir);
+
+// `sweep --status`: one line per case of the study in `out` (finished: its status and metric;
+// started: its progress line; else not started) and whether a sweep holds the folder now.
+// Reads only; returns the lines (the caller prints them).
+std::vector<std::string> study_status(const Study& s, const std::vector<Case>& cases, const std::string& out);
 
 // True when a finished case need not run again (status ok, or failed with exit 2 or 3).
 bool case_is_final(const std::string& status, int exit_code);

@@ -2,6 +2,7 @@
 // (fork + exec), at most --jobs at once; a finished case's row is read from its summary.json.
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,6 +13,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <stdexcept>
 #include <thread>
 
@@ -115,8 +117,71 @@ std::string progress_line(const std::string& id, const std::string& run_dir, dou
     n += lp >= 1 ? std::snprintf(b + n, sizeof b - std::size_t(n), ", leading grain %.0f past the onset threshold", lg)
                  : std::snprintf(b + n, sizeof b - std::size_t(n), ", leading grain %.0f at %.0f %% of the onset threshold",
                                  lg, 100 * lp);
-  if (n > 0 && n < int(sizeof b)) std::snprintf(b + n, sizeof b - std::size_t(n), ", %.0f s wall", wall_s);
+  if (wall_s < 0) wall_s = io::number_at(j, "/wall_s");
+  if (std::isfinite(wall_s) && n > 0 && n < int(sizeof b))
+    std::snprintf(b + n, sizeof b - std::size_t(n), ", %.0f s wall", wall_s);
   return b;
+}
+
+std::vector<std::string> study_status(const Study& s, const std::vector<Case>& cases, const std::string& out) {
+  std::vector<std::string> lines;
+  std::error_code ec;
+  if (!fs::is_directory(out, ec)) {
+    lines.push_back("study '" + s.name + "': no study folder at " + out + " (nothing run yet)");
+    return lines;
+  }
+  std::map<std::string, std::vector<std::string>> rows;  // case id -> results.csv row
+  std::vector<std::string> cols;
+  if (fs::is_regular_file(out + "/results.csv", ec)) {
+    try {
+      const CsvTable t = CsvTable::read(out + "/results.csv");
+      cols = t.columns();
+      for (auto& r : t.cells())
+        if (!r.empty()) rows[r[0]] = r;
+    } catch (const std::exception&) {
+    }
+  }
+  auto col = [&](const std::vector<std::string>& r, const std::string& name) -> std::string {
+    for (std::size_t i = 0; i < cols.size() && i < r.size(); ++i)
+      if (cols[i] == name) return r[i];
+    return "";
+  };
+  int finished = 0, started = 0;
+  std::vector<std::string> body;
+  for (const Case& c : cases) {
+    const auto it = rows.find(c.id);
+    if (it != rows.end() && case_is_final(col(it->second, "status"), std::atoi(col(it->second, "exit_code").c_str()))) {
+      ++finished;
+      body.push_back("  " + c.id + ": " + col(it->second, "status") + ", " + s.metric + " = " + col(it->second, s.metric));
+      continue;
+    }
+    const std::string dir = out + "/cases/" + c.id;
+    std::string line = progress_line(c.id, dir, -1);
+    if (!line.empty()) {
+      ++started;
+      line = line.substr(std::string("running ").size());  // running or stopped: said below
+      if (fs::is_regular_file(dir + "/checkpoints/latest.jeck", ec)) line += " (checkpoint to resume from)";
+      body.push_back("  " + line);
+    } else {
+      body.push_back("  " + c.id + ": not started");
+    }
+  }
+  // A sweep holds OUT/.sweep.lock (flock) while it runs (prepare_output).
+  bool busy = false;
+  const int fd = open((out + "/.sweep.lock").c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd >= 0) {
+    busy = flock(fd, LOCK_EX | LOCK_NB) != 0;
+    close(fd);
+  }
+  char head[512];
+  std::snprintf(head, sizeof head, "study '%s' in %s: %zu case(s), %d finished, %d started, %zu not started; %s",
+                s.name.c_str(), out.c_str(), cases.size(), finished, started, cases.size() - finished - started,
+                busy                              ? "a sweep is running on it now"
+                : finished == int(cases.size()) ? "all finished"
+                                                  : "no sweep running (the same command without --status resumes)");
+  lines.push_back(head);
+  for (auto& b : body) lines.push_back(b);
+  return lines;
 }
 
 // ---------------------------------------------------------------------------------------

@@ -4,6 +4,7 @@
 // deterministically; one test runs the real `jeterosion run` on a tiny dry-grain scene.
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -500,6 +501,34 @@ TEST_CASE("tiny real study with --jobs 2 runs every case with jeterosion run", "
     CHECK(line.find(", 12 s wall") != std::string::npos);
   }
   CHECK(fs::exists(d / "out/summary.csv"));
+  fs::remove_all(d);
+}
+
+TEST_CASE("sweep --status: each case finished, started (its progress) or not started; reads only", "[unit]") {
+  fs::path d = fresh_dir("status");
+  write(d / "study.toml", tiny_study("0.3, 0.6", "1"));
+  const Study s = parse_study_text(slurp(d / "study.toml"), "study.toml", d.string(), false);
+  const auto cases = expand_cases(s);
+  REQUIRE(cases.size() == 2);
+  const fs::path out = d / "out";
+  CHECK(study_status(s, cases, out.string()).at(0).find("no study folder") != std::string::npos);
+  fs::create_directories(out / "cases" / cases[1].id / "checkpoints");
+  write(out / "results.csv", "case_id,status,exit_code," + s.metric + "\n" + cases[0].id + ",ok,0,0.25\n");
+  write(out / "cases" / cases[1].id / "progress.json", R"({"simulated_time_s": 0.01, "duration_s": 0.04, "wall_s": 3.0})");
+  write(out / "cases" / cases[1].id / "checkpoints" / "latest.jeck", "x");
+  auto lines = study_status(s, cases, out.string());
+  REQUIRE(lines.size() == 3);
+  CHECK(lines[0].find("2 case(s), 1 finished, 1 started, 0 not started; no sweep running") != std::string::npos);
+  CHECK(lines[1] == "  " + cases[0].id + ": ok, " + s.metric + " = 0.25");
+  CHECK(lines[2] == "  " + cases[1].id + ": t = 0.01 / 0.04 s simulated (25.0 %), 3 s wall (checkpoint to resume from)");
+  // a sweep holding the folder's lock is reported
+  const int fd = open((out / ".sweep.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  REQUIRE(fd >= 0);
+  REQUIRE(flock(fd, LOCK_EX | LOCK_NB) == 0);
+  CHECK(study_status(s, cases, out.string()).at(0).find("a sweep is running on it now") != std::string::npos);
+  close(fd);
+  fs::remove_all(out / "cases");
+  CHECK(study_status(s, cases, out.string()).at(2) == "  " + cases[1].id + ": not started");
   fs::remove_all(d);
 }
 
