@@ -9,6 +9,7 @@
 // write: for a lattice 9 x (nx + 2)(ny + 2) x sizeof(T) bytes of populations, plus about 2-3 kB
 // per grain (its contacts, cover cells and links); `check` states the size for a scene.
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <set>
@@ -87,19 +88,48 @@ std::map<std::string, std::string> key_values(const std::string& text) {
   return m;
 }
 
-// The keys whose values differ, as "key (checkpoint V, this scene W)", at most `most` of them.
-std::string differing_keys(const std::string& theirs, const std::string& mine, std::size_t most) {
+// A key line "section.name" or "section[i].name" of this scene that the checkpoint lacks, at
+// the key's default: a key added to the format after the checkpoint was written, at the value
+// that keeps the earlier behaviour (a new key's default keeps the earlier bits: the rule every
+// added key follows), so the checkpoint's run had it too.
+bool added_at_default(const std::string& line_key, const std::string& value, const scene::SceneSpec& s) {
+  const std::size_t dot = line_key.rfind('.');
+  if (dot == std::string::npos) return false;
+  std::string section = line_key.substr(0, dot);
+  const std::string name = line_key.substr(dot + 1);
+  std::size_t entry = 0;
+  if (const std::size_t br = section.find('['); br != std::string::npos) {
+    entry = std::size_t(std::max(1, std::atoi(section.c_str() + br + 1)) - 1);
+    section = section.substr(0, br);
+  }
+  const scene::Key* k = scene::find_key(section, name);
+  if (!k || k->presence != scene::Presence::Default) return false;
+  if (k->dyn_def) return scene::toml_text(k->dyn_def(s, entry)) == value;
+  return k->def && scene::toml_text(*k->def) == value;
+}
+
+}  // namespace
+
+std::vector<std::string> restart_key_differences(const std::string& theirs, const std::string& mine,
+                                                 const scene::SceneSpec& s) {
   const auto a = key_values(theirs), b = key_values(mine);
-  std::vector<std::string> d;
-  auto val = [](const std::map<std::string, std::string>& m, const std::string& k) {
-    auto it = m.find(k);
-    return it == m.end() ? std::string("not set") : it->second;
-  };
   std::set<std::string> keys;
   for (auto& [k, v] : a) keys.insert(k);
   for (auto& [k, v] : b) keys.insert(k);
-  for (const auto& k : keys)
-    if (val(a, k) != val(b, k)) d.push_back(k + " (checkpoint " + val(a, k) + ", this scene " + val(b, k) + ")");
+  std::vector<std::string> d;
+  for (const auto& k : keys) {
+    const auto ia = a.find(k), ib = b.find(k);
+    if (ia != a.end() && ib != b.end() && ia->second == ib->second) continue;
+    if (ia == a.end() && added_at_default(k, ib->second, s)) continue;
+    d.push_back(k + " (checkpoint " + (ia == a.end() ? std::string("not set") : ia->second) + ", this scene " +
+                (ib == b.end() ? std::string("not set") : ib->second) + ")");
+  }
+  return d;
+}
+
+namespace {
+
+std::string joined(const std::vector<std::string>& d, std::size_t most) {
   std::string out;
   for (std::size_t i = 0; i < d.size() && i < most; ++i) out += (i ? "; " : "") + d[i];
   if (d.size() > most) out += "; and " + std::to_string(d.size() - most) + " more";
@@ -115,6 +145,8 @@ InputError refuse(const std::string& path, const std::string& why) {
 std::uint64_t scene_fingerprint(const scene::SceneSpec& s) {
   return io::fnv1a(restart_keys(s));
 }
+
+std::string restart_key_lines(const scene::SceneSpec& s) { return restart_keys(s); }
 
 namespace {
 
@@ -205,7 +237,12 @@ std::string Simulation::read_checkpoint(const std::string& path) {
   if (io::fnv1a(a.bytes()) != sum)
     throw refuse(path, "the checkpoint is corrupt or truncated (its checksum does not match); use another one, "
                        "e.g. RUNDIR/checkpoints/last_good.jeck");
-  if (h.fingerprint != mine.fingerprint || h.nx != mine.nx || h.ny != mine.ny ||
+  // Keys: equal, or new in this build at their default (a checkpoint of an earlier build
+  // continues under this build's code); anything else is another scene.
+  const std::vector<std::string> differ = h.fingerprint == mine.fingerprint
+                                              ? std::vector<std::string>{}
+                                              : restart_key_differences(h.keys, mine.keys, spec_);
+  if (!differ.empty() || h.nx != mine.nx || h.ny != mine.ny ||
       h.precision_bytes != mine.precision_bytes || h.grains != mine.grains || h.fixed != mine.fixed ||
       h.disks != mine.disks) {
     char b[600];
@@ -218,7 +255,7 @@ std::string Simulation::read_checkpoint(const std::string& path) {
                   mine.ny, (unsigned long long)mine.grains, (unsigned long long)mine.fixed,
                   h.disks != mine.disks ? ", and its disks (bed) differ" : "");
     std::string why = b;
-    if (h.fingerprint != mine.fingerprint) why += "; keys that differ: " + differing_keys(h.keys, mine.keys, 6);
+    if (!differ.empty()) why += "; keys that differ: " + joined(differ, 6);
     why += "; restart with the scene the run used (its RUNDIR/scene.toml) and the same --set options "
            "(scene.duration and the output keys that only choose files and frames may differ)";
     throw refuse(path, why);

@@ -62,6 +62,15 @@ std::vector<std::string> planned_stages(const scene::SceneSpec& s);
 // longer), the bed file paths (the bed's disks are compared instead) and the output keys that
 // only choose files and the look of frames (checkpoint.cpp, may_differ).
 std::uint64_t scene_fingerprint(const scene::SceneSpec& s);
+// The "key = value" lines that fingerprint hashes (and a checkpoint's header carries).
+std::string restart_key_lines(const scene::SceneSpec& s);
+// The keys a restart refuses, as "key (checkpoint V, this scene W)", from the checkpoint's key
+// lines and this scene's (`s` resolves dynamic defaults): keys whose values differ, except a key
+// the checkpoint lacks that has its default here (added to the format after the checkpoint was
+// written; its default keeps the earlier behaviour), so a study's checkpoints survive a build
+// that adds keys. A key the checkpoint has and this build lacks is refused.
+std::vector<std::string> restart_key_differences(const std::string& theirs, const std::string& mine,
+                                                 const scene::SceneSpec& s);
 
 class Simulation {
  public:

@@ -183,3 +183,39 @@ TEST_CASE("a checkpoint of another scene or a damaged one is refused", "[checkpo
   std::remove(ck.c_str());
 }
 
+
+// A checkpoint of an earlier build lacks the keys added since; at their defaults (which keep the
+// earlier behaviour) they do not make it another scene, so a study run over several sessions
+// survives a build that adds keys. Anything else that differs is named.
+TEST_CASE("restart keys: a key new at its default is accepted, any other difference named", "[unit]") {
+  const scene::SceneSpec s = spec_of(0.05);
+  const std::string mine = sim::restart_key_lines(s);
+  CHECK(sim::restart_key_differences(mine, mine, s).empty());
+  auto without = [&](const std::string& key) {
+    const std::size_t at = mine.find(key + " = ");
+    REQUIRE(at != std::string::npos);
+    std::string t = mine;
+    t.erase(at, mine.find('\n', at) + 1 - at);
+    return t;
+  };
+  // boundary.outlet_pressure_relaxation was added at 0.005, the earlier behaviour: accepted
+  REQUIRE(mine.find("boundary.outlet_pressure_relaxation = 0.005\n") != std::string::npos);
+  CHECK(sim::restart_key_differences(without("boundary.outlet_pressure_relaxation"), mine, s).empty());
+  // a dynamic default (onset.edge_margin: one mean grain diameter) counts the same way
+  if (mine.find("onset.edge_margin = ") != std::string::npos)
+    CHECK(sim::restart_key_differences(without("onset.edge_margin"), mine, s).empty());
+  // the same key absent from the checkpoint but set away from its default here: refused
+  const scene::SceneSpec k = spec_of(0.05, {"boundary.outlet_pressure_relaxation=0.05"});
+  const std::string mine_k = sim::restart_key_lines(k);
+  const auto d = sim::restart_key_differences(without("boundary.outlet_pressure_relaxation"), mine_k, k);
+  REQUIRE(d.size() == 1);
+  CHECK(d[0] == "boundary.outlet_pressure_relaxation (checkpoint not set, this scene 0.05)");
+  // a value that differs, and a key this build does not have: named
+  const scene::SceneSpec v = spec_of(0.05, {"fluid.viscosity=6e-5"});
+  const auto dv = sim::restart_key_differences(mine, sim::restart_key_lines(v), v);
+  REQUIRE(dv.size() == 1);
+  CHECK(dv[0].find("fluid.viscosity (checkpoint ") == 0);
+  const auto dx = sim::restart_key_differences(mine + "fluid.old_key = 1\n", mine, s);
+  REQUIRE(dx.size() == 1);
+  CHECK(dx[0] == "fluid.old_key (checkpoint 1, this scene not set)");
+}
