@@ -34,6 +34,7 @@ void check(const BedSpec& s) {
   need(s.density > 0, "density", "grain density must be > 0");
   need(s.gravity > 0, "gravity", "deposition needs gravity > 0");
   need(s.fill_factor >= 1, "fill_factor", "fill factor must be >= 1");
+  need(s.local_damping >= 0 && s.local_damping < 1, "local_damping", "local damping must lie in [0, 1)");
   need(s.settle_speed_fraction > 0 && s.settle_hold_time > 0 && s.max_time > 0, "settle",
        "settling threshold, hold time and max time must be > 0");
   validate(s.contact, "bed.contact");
@@ -109,6 +110,7 @@ Bed build_bed(const BedSpec& spec, const BedProgressFn& progress) {
   cfg.wall = cfg.grain;
   cfg.walls = Walls::box(spec.width, 0, true, true, true, false);
   cfg.gravity = {0, -spec.gravity};
+  cfg.local_damping = spec.local_damping;
   const double dt = recommended_dt(cfg.grain, smallest_pair_mass(0.5 * d_min, spec.density));
   const double v_stop = spec.settle_speed_fraction * std::sqrt(spec.gravity * spec.mean_diameter);
 

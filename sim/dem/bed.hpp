@@ -39,6 +39,10 @@ struct BedSpec {
   double settle_speed_fraction = 0.01;  // threshold = fraction * sqrt(g D_mean)
   double settle_hold_time = 0.02;       // s
   double max_time = 10.0;               // s of simulated time before giving up (InstabilityError)
+  // Cundall's local damping during the deposition (DemConfig::local_damping), 0 <= alpha < 1;
+  // 0: none (the beds of earlier releases). Fine beds (1 mm: ~24,000 grains) keep a few grains
+  // above the rest speed for many simulated seconds without it.
+  double local_damping = 0;
 };
 
 struct Bed {

@@ -288,20 +288,22 @@ void DemSolver::contacts_impl(double dt) {
 }
 
 void DemSolver::integrate(double dt) {
-  if (cfg_.gravity.x != 0 || cfg_.gravity.y != 0)
-    integrate_impl<true>(dt);
-  else
-    integrate_impl<false>(dt);
+  const bool g = cfg_.gravity.x != 0 || cfg_.gravity.y != 0, damped = cfg_.local_damping > 0;
+  if (g && damped) integrate_impl<true, true>(dt);
+  else if (g) integrate_impl<true, false>(dt);
+  else if (damped) integrate_impl<false, true>(dt);
+  else integrate_impl<false, false>(dt);
 }
 
-template <bool Gravity>
+template <bool Gravity, bool Damped>
 void DemSolver::integrate_impl(double dt) {
   Disks& d = *d_;
   const std::size_t n = d.size();
   ensure(fcx_.size() == n, "DemSolver::integrate before compute_contacts");
   const std::size_t nb = (n + kBlock - 1) / kBlock;
   ke_blocks_.assign(nb, 0.0);
-  const double gx = cfg_.gravity.x, gy = cfg_.gravity.y;
+  const double gx = cfg_.gravity.x, gy = cfg_.gravity.y, alpha = cfg_.local_damping;
+  auto sgn = [](double v) { return double((v > 0) - (v < 0)); };
   double* x = d.x.data();
   double* y = d.y.data();
   double* vx = d.vx.data();
@@ -328,9 +330,15 @@ void DemSolver::integrate_impl(double dt) {
         ax += gx;
         ay += gy;
       }
+      double aw = (tcz[i] + tez[i]) * ii[i];
+      if constexpr (Damped) {  // on the total load per unit mass (DemConfig::local_damping)
+        ax -= alpha * std::abs(ax) * sgn(vx[i]);
+        ay -= alpha * std::abs(ay) * sgn(vy[i]);
+        aw -= alpha * std::abs(aw) * sgn(w[i]);
+      }
       vx[i] += ax * dt;
       vy[i] += ay * dt;
-      w[i] += (tcz[i] + tez[i]) * ii[i] * dt;
+      w[i] += aw * dt;
       x[i] += vx[i] * dt;
       y[i] += vy[i] * dt;
       th[i] += w[i] * dt;

@@ -45,6 +45,13 @@ struct DemConfig {
   double skin_fraction = 0.2;  // Verlet skin / R_min; 0 = rebuild every step
   // InstabilityError when an overlap exceeds this fraction of the smaller radius.
   double max_overlap_ratio = 0.5;
+  // Cundall's local non-viscous damping (Cundall 1987; PFC's "local damping", Yade's
+  // NewtonIntegrator.damping): each force and torque component is reduced by alpha |F| in the
+  // direction of the velocity, F_i -= alpha |F_i| sign(v_i). It removes kinetic energy in every
+  // oscillation without a drag on steady motion under a constant load and leaves static
+  // equilibrium (F = 0) unchanged. For bed preparation only (build_bed): it is not physics of
+  // the grains in a fluid. 0: off (a separate loop variant, no cost).
+  double local_damping = 0;
 };
 
 // Per-step diagnostics (cheap: reductions fused into the loops).
@@ -93,7 +100,7 @@ class DemSolver {
  private:
   template <class Law>
   void contacts_impl(double dt);
-  template <bool Gravity>
+  template <bool Gravity, bool Damped>
   void integrate_impl(double dt);
   void rebuild();
 

@@ -245,6 +245,7 @@ std::vector<Key> build_table() {
       K("grains", "hydraulic_radius_factor", T::Number, "", "radius the fluid sees / contact radius", JE_FIELD(s.grains.hydraulic_radius_factor)).def(0.8).range(0, 1, true),
       K("grains", "dt_safety", T::Number, "steps per contact", "DEM steps per contact duration", JE_FIELD(s.grains.dt_safety)).def(50.0).range(5, 1e4),
       K("grains", "settle_time", T::Number, "s", "grains-only settling before the fluid starts", JE_FIELD(s.grains.settle_time)).def(0.0).range(0, kInf),
+      K("grains", "deposition_damping", T::Number, "", "Cundall local damping while a generated bed is deposited (bed preparation only, for fine beds whose last grains keep moving; 0: none)", JE_FIELD(s.grains.deposition_damping)).def(0.0).range(0, 0.95),
       K("grains", "contain_at_outlets", T::Boolean, "", "an outlet side holds the grains like the rig's mould while the fluid leaves", JE_FIELD(s.grains.contain_at_outlets)).def(true),
       // [[grain]]
       K("grain", "center", T::Vec2, "m", "centre of an explicit moving grain; two grains may overlap by at most 0.1 of the smaller radius", JE_FIELD(s.grains.list[i].center)).required(),

@@ -87,6 +87,7 @@ struct GrainsSpec {
   double hydraulic_radius_factor = 0.8;
   double dt_safety = 50;      // DEM steps per contact duration
   double settle_time = 0;     // s of grains-only settling before the fluid starts (onset scenes)
+  double deposition_damping = 0;  // Cundall local damping of a generated bed's deposition (0: none)
   // Outlet sides hold the grains like the mould of the test rig (a DEM wall the fluid does not
   // see); false lets grains leave through them (they are then reported as having left).
   bool contain_at_outlets = true;

@@ -71,6 +71,7 @@ dem::BedSpec bed_spec_of(const scene::SceneSpec& s) {
   // for 0.02 s: the residual creep of the regularised friction is ~1e-3 m/s (dem/bed.hpp).
   b.settle_speed_fraction = 0.02;
   b.max_time = 20.0;
+  b.local_damping = s.grains.deposition_damping;
   return b;
 }
 

@@ -315,3 +315,48 @@ TEST_CASE("surface of a deposited bed is a connected top layer", "[validation]")
   CHECK(surf.grains.size() > 0.7 * layer);
   CHECK(surf.grains.size() < 2.0 * layer);
 }
+
+TEST_CASE("Cundall local damping: free fall at g (1 - alpha), none at alpha = 0", "[unit]") {
+  // Reference: F_i -= alpha |F_i| sign(v_i) (Cundall 1987). A grain falling from rest under
+  // gravity alone feels a constant load m g against its velocity's direction after the first
+  // step, so v(t) = -g (1 - alpha) t after n steps of symplectic Euler (the first step starts
+  // at v = 0, sign 0: the full g), to round-off. This slowed fall is why the damping is for bed
+  // preparation only.
+  for (double alpha : {0.0, 0.3}) {
+    Disks d;
+    d.add(0.05, 0.05, 1.5e-3, 2230);
+    DemConfig cfg;
+    cfg.gravity = {0, -9.81};
+    cfg.local_damping = alpha;
+    DemSolver s(d, cfg);
+    const double dt = 1e-5;
+    const int n = 1000;
+    for (int k = 0; k < n; ++k) s.step(dt);
+    const double expect = -9.81 * dt - 9.81 * (1 - alpha) * dt * (n - 1);
+    CHECK(d.vy[0] == Approx(expect).epsilon(1e-12));
+    CHECK(d.vx[0] == 0.0);
+  }
+}
+
+TEST_CASE("a damped deposition settles in fewer steps into an equally tight bed", "[validation]") {
+  // Same checks as the undamped bed above (count within 25 % of packing 0.82, overlaps < 5 % R,
+  // centres below the target height): local damping alpha = 0.3 (DemConfig::local_damping)
+  // changes how the bed comes to rest, not what a resting bed is.
+  BedSpec spec = small_spec(7);
+  spec.local_damping = 0.3;
+  const Bed damped = build_bed(spec);
+  const Bed& plain = small_bed();
+  INFO("steps: damped " << damped.steps << ", undamped " << plain.steps);
+  CHECK(damped.steps < plain.steps);
+  const Disks& d = damped.disks;
+  const double n_est = 0.82 * 0.06 * 0.03 / (0.25 * M_PI * (9e-6 + 1.44e-6 / 12));
+  CHECK(std::abs(d.size() / n_est - 1) < 0.25);
+  double max_ratio = 0;
+  for (std::size_t i = 0; i < d.size(); ++i) CHECK(d.y[i] <= 0.03 + 0.1 * 3e-3);
+  for (const Pair& p : brute_force_pairs(d.x, d.y, d.r, 0.0)) {
+    const double dist = std::hypot(d.x[p.j] - d.x[p.i], d.y[p.j] - d.y[p.i]);
+    max_ratio = std::max(max_ratio, (d.r[p.i] + d.r[p.j] - dist) / std::min(d.r[p.i], d.r[p.j]));
+  }
+  CHECK(max_ratio < 0.05);
+  CHECK(damped.final_max_speed < 0.01 * std::sqrt(9.81 * 3e-3));
+}
