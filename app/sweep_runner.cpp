@@ -131,20 +131,18 @@ std::vector<std::string> study_status(const Study& s, const std::vector<Case>& c
     return lines;
   }
   std::map<std::string, std::vector<std::string>> rows;  // case id -> results.csv row
-  std::vector<std::string> cols;
+  CsvTable t;
   if (fs::is_regular_file(out + "/results.csv", ec)) {
     try {
-      const CsvTable t = CsvTable::read(out + "/results.csv");
-      cols = t.columns();
+      t = CsvTable::read(out + "/results.csv");
       for (auto& r : t.cells())
         if (!r.empty()) rows[r[0]] = r;
     } catch (const std::exception&) {
     }
   }
   auto col = [&](const std::vector<std::string>& r, const std::string& name) -> std::string {
-    for (std::size_t i = 0; i < cols.size() && i < r.size(); ++i)
-      if (cols[i] == name) return r[i];
-    return "";
+    const int i = t.index(name);
+    return i >= 0 && std::size_t(i) < r.size() ? r[std::size_t(i)] : "";
   };
   int finished = 0, started = 0;
   std::vector<std::string> body;

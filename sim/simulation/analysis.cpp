@@ -137,11 +137,7 @@ void Analysis::record_leading_candidates(double t) {
   leading_.clear();
   leading_time_ = t;
   std::vector<std::pair<double, std::size_t>> p;
-  for (std::size_t k = 0; k < cand_.size(); ++k) {
-    const std::size_t i = cand_[k];
-    const double d = std::hypot(cx_[k] - sx_[i], cy_[k] - sy_[i]);
-    p.emplace_back(d / (s_.onset.threshold * 2 * sr_[i]), k);
-  }
+  for (std::size_t k = 0; k < cand_.size(); ++k) p.emplace_back(progress_of(k), k);
   const std::size_t keep = std::min<std::size_t>(kLeadingCandidates, p.size());
   std::partial_sort(p.begin(), p.begin() + keep, p.end(), [](auto& a, auto& b) {
     return a.first != b.first ? a.first > b.first : a.second < b.second;
@@ -149,14 +145,16 @@ void Analysis::record_leading_candidates(double t) {
   for (std::size_t r = 0; r < keep; ++r) leading_.push_back(p[r]);
 }
 
+double Analysis::progress_of(std::size_t k) const {
+  const std::size_t i = cand_[k];
+  return std::hypot(cx_[k] - sx_[i], cy_[k] - sy_[i]) / (s_.onset.threshold * 2 * sr_[i]);
+}
+
 Analysis::Leader Analysis::onset_leader() const {
   Leader best;
   if (!onset_ || last_onset_check_ < 0) return best;
-  for (std::size_t k = 0; k < cand_.size(); ++k) {
-    const std::size_t i = cand_[k];
-    const double p = std::hypot(cx_[k] - sx_[i], cy_[k] - sy_[i]) / (s_.onset.threshold * 2 * sr_[i]);
-    if (p > best.progress) best = {p, i};  // first of equals: the lowest candidate index
-  }
+  for (std::size_t k = 0; k < cand_.size(); ++k)
+    if (const double p = progress_of(k); p > best.progress) best = {p, cand_[k]};  // first of equals wins
   return best;
 }
 

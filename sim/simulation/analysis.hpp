@@ -90,6 +90,8 @@ class Analysis {
   void free_jet(const FluidFields& f, io::Json& out);
   void impinging(const FluidFields& f, const std::vector<double>* fx, const std::vector<double>* fy, io::Json& out);
   void record_leading_candidates(double t);
+  // displacement / (threshold x own diameter) of candidate k at the last check (1: it moved)
+  double progress_of(std::size_t k) const;
   void obstacle_coefficients(const std::vector<double>& fx, const std::vector<double>& fy, double t, io::Json& out);
   void surface(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& r,
                std::vector<std::size_t>& prominent, io::Json& out, const char* what);

@@ -5,8 +5,8 @@
 // FILE: "JECHECKPOINT\n", format version, scene fingerprint, lattice size and precision, grain
 // and fixed-disk counts, time and step, the scene's key lines (all read before any state is
 // touched, for the refusal messages, which name the keys that differ), the driver's bytes, the
-// state (Archive, sim/io/checkpoint.hpp), and an FNV-1a checksum of everything before it. Cost: one copy of the state into memory and one file
-// write: for a lattice 9 x (nx + 2)(ny + 2) x sizeof(T) bytes of populations, plus about 2-3 kB
+// state (Archive, sim/io/checkpoint.hpp), and an FNV-1a checksum of everything before it.
+// Cost: one copy of the state into memory and one file write: for a lattice 9 x (nx + 2)(ny + 2) x sizeof(T) bytes of populations, plus about 2-3 kB
 // per grain (its contacts, cover cells and links); `check` states the size for a scene.
 #include <chrono>
 #include <cstdlib>
@@ -39,7 +39,7 @@ struct Header {
   std::uint64_t grains = 0, fixed = 0, steps = 0;
   std::uint64_t disks = 0;  // fingerprint of the built disks (a bed file's content, the deposited bed)
   double time = 0;
-  std::string keys;  // restart_keys() of the scene: the refusal names the keys that differ
+  std::string keys;  // restart_key_lines() of the scene: the refusal names the keys that differ
   template <class A>
   void checkpoint(A& a) {
     a(version, fingerprint, nx, ny, precision_bytes, grains, fixed, steps, disks, time, keys);
@@ -64,7 +64,9 @@ bool may_differ(const std::string& key) {
   return false;
 }
 
-std::string restart_keys(const scene::SceneSpec& s) {
+}  // namespace
+
+std::string restart_key_lines(const scene::SceneSpec& s) {
   std::string out;
   scene::walk_values(s, {}, [&](const scene::SectionInfo& sec, std::size_t i, const scene::Key& k, scene::Value v) {
     if (may_differ(k.dotted())) return;
@@ -73,6 +75,8 @@ std::string restart_keys(const scene::SceneSpec& s) {
   });
   return out;
 }
+
+namespace {
 
 // "key = value" lines -> key -> value
 std::map<std::string, std::string> key_values(const std::string& text) {
@@ -143,16 +147,14 @@ InputError refuse(const std::string& path, const std::string& why) {
 }  // namespace
 
 std::uint64_t scene_fingerprint(const scene::SceneSpec& s) {
-  return io::fnv1a(restart_keys(s));
+  return io::fnv1a(restart_key_lines(s));
 }
-
-std::string restart_key_lines(const scene::SceneSpec& s) { return restart_keys(s); }
 
 namespace {
 
 Header header_of(const Simulation& sim, const Simulation::Impl& I) {
   Header h;
-  h.keys = restart_keys(sim.spec());
+  h.keys = restart_key_lines(sim.spec());
   h.fingerprint = io::fnv1a(h.keys);
   if (I.fluid) {
     h.nx = I.fluid->nx();
