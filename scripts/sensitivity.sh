@@ -73,6 +73,12 @@ tall_nu_4e-5|interaction: viscosity 4e-5 in the tall box (as tall_box_H0.07)|flu
 viscous_nu_4e-5|interaction: viscosity 4e-5 with the viscous law (as law_viscous)|fluid.viscosity=4e-5 grains.kt=0
 slow_nu_4e-5|interaction: viscosity 4e-5 with the ramp of ramp_0.005|fluid.viscosity=4e-5 inlet.velocity=0.35 inlet.ramp=0.005 scene.duration=40.0
 settle_nu_4e-5|interaction: viscosity 4e-5 with the settle time of settle_x4|fluid.viscosity=4e-5 grains.settle_time=0.2
+cap_0.25|viscous caps at 0.25 of the one-step caps in the run and in the bed deposition|grains.viscous_cap=0.25 grains.deposition_viscous_cap=0.25
+cap_run_0.25|viscous caps at 0.25 in the run only (the beds of the base)|grains.viscous_cap=0.25
+cap_bed_0.25|viscous caps at 0.25 in the bed deposition only (other beds, the run as the base)|grains.deposition_viscous_cap=0.25
+viscous_cap_0.25|interaction: the viscous law (as law_viscous) with caps at 0.25 in the run and the deposition|grains.kt=0 grains.viscous_cap=0.25 grains.deposition_viscous_cap=0.25
+viscous_cap_run_0.25|interaction: the viscous law (as law_viscous) with caps at 0.25 in the run only|grains.kt=0 grains.viscous_cap=0.25
+cap_nu_4e-5|interaction: viscosity 4e-5 with caps at 0.25 (as cap_0.25)|fluid.viscosity=4e-5 grains.viscous_cap=0.25 grains.deposition_viscous_cap=0.25
 wide_bed|bed and box twice as wide (0.239 m, the paper bed is 0.263 m), nozzle centred|domain.size=[0.2392,0.0644] inlet.center=0.1196
 wide_nu_4e-5|interaction: viscosity 4e-5 in the wide box (as wide_bed)|fluid.viscosity=4e-5 domain.size=[0.2392,0.0644] inlet.center=0.1196'
 

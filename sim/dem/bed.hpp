@@ -43,6 +43,9 @@ struct BedSpec {
   // 0: none (the beds of earlier releases). Fine beds (1 mm: ~24,000 grains) keep a few grains
   // above the rest speed for many simulated seconds without it.
   double local_damping = 0;
+  // contact.viscous_cap (ContactParams) applies to the deposition: this law has the spring kt, so
+  // a cap of 0.25 removes the multi-contact jitter (contact_law.hpp) at no creep cost; 1 (the
+  // default) keeps the beds of earlier releases.
 };
 
 struct Bed {
@@ -66,6 +69,10 @@ struct BedProgress {
   double max_speed = 0, stop_speed = 0;  // m/s
   double calm_s = 0, hold_s = 0;
   std::size_t grains = 0, steps = 0;  // steps: DEM steps of both phases so far
+  // The fastest grain (index in this phase's disks), where it is (m) and how deep below the
+  // highest grain top (in mean diameters): a surface grain rolling or a deep one creeping.
+  std::size_t fastest = 0;
+  double fastest_x = 0, fastest_y = 0, fastest_depth_d = 0;
 };
 // Called every 20 DEM steps (the speed check); it should throttle itself (app/ prints every
 // few seconds of wall time). An empty function costs nothing.

@@ -30,6 +30,16 @@
 // So F_t = -sign(v_t) min(ks|v_t|, mu F_n, m_t|v_t|/dt): the Coulomb limit is untouched, and
 // below it the contact keeps the micro-slip character of the regularised law (residual creep
 // v_t ~ F_t dt/m_t instead of F_t/ks, e.g. ~1e-4 m/s for F_t ~ m g, dt = 1e-5 s).
+// MANY CONTACTS: each cap is deadbeat for its contact ALONE. A grain with z contacts gets z such
+// forces at once; on its rotation (neighbours held) omega(n+1) = omega(n) (1 - f sum_k 2 m_t,k/m),
+// 2 m_t/m = 2/3 against a held neighbour or wall, and slip doubles when neighbours spin the same
+// way: |1 - 4 z f/3| > 1 (unstable, bounded only by Coulomb: a sustained jitter of slip speed
+// ~ mu F_n dt/(f m_t), largest at the deepest, most loaded contacts) once z f > 3/2 ... 3. With
+// f = viscous_cap = 1 (the default, the releases so far) a grain with 3 or more held contacts
+// is past it; f = 0.25 is stable below z = 12 with held neighbours, below 6 with doubled slip
+// (6: marginal); rolling's I_r cap the same way, with 1 - z f for held neighbours. Measured
+// (docs/contact_law.md): a 1 mm bed column 0.03 m wide, 0.08 m deep deposits in 0.46 s simulated
+// at f = 0.25 against 4.6 s at f = 1, whose last moving grains are the deepest.
 // Same for rolling: M_r = -sign(w_rel) min(k_roll|w_rel|, mu_roll R_eff F_n, I_r|w_rel|/dt),
 // w_rel = omega_i - omega_j, 1/I_r = 1/I_i + 1/I_j, R_eff = R_i R_j/(R_i + R_j) (= R_i on a wall).
 // CREEP OF THE VISCOUS LAW: a loaded contact below the Coulomb limit slides at v_t = F_t dt/m_t
@@ -105,7 +115,7 @@ struct ShearViscousCoulomb {
                     PairForce& out) {
     const auto [tx, ty, vt, inv_mt] = tangential_of(c);
     const double avt = std::abs(vt);
-    const double mag = std::min({p.ks * avt, p.mu * fn, avt / (inv_mt * dt)});
+    const double mag = std::min({p.ks * avt, p.mu * fn, p.viscous_cap * avt / (inv_mt * dt)});
     const double ft = vt > 0 ? -mag : mag;  // along t, on i
     out.fx += ft * tx;
     out.fy += ft * ty;
@@ -139,7 +149,7 @@ struct ShearSpringViscousCoulomb {
   static void apply(const ContactParams& p, const PairInput& c, double fn, double dt,
                     PairForce& out) {
     const auto [tx, ty, vt, inv_mt] = tangential_of(c);
-    const double visc = std::min(p.ks, 1.0 / (inv_mt * dt));  // N s/m, capped as above
+    const double visc = std::min(p.ks, p.viscous_cap / (inv_mt * dt));  // N s/m, capped as above
     detail::spring_dashpot_coulomb(p.kt, visc, p.mu, c, fn, dt, vt, tx, ty, out);
   }
 };
@@ -156,7 +166,7 @@ struct ShearSpringCoulomb {
                     PairForce& out) {
     const auto [tx, ty, vt, inv_mt] = tangential_of(c);
     const double m_t = 1.0 / inv_mt;
-    const double visc = std::min(2.0 * p.damping_ratio * std::sqrt(m_t * p.ks), m_t / dt);
+    const double visc = std::min(2.0 * p.damping_ratio * std::sqrt(m_t * p.ks), p.viscous_cap * m_t / dt);
     detail::spring_dashpot_coulomb(p.ks, visc, p.mu, c, fn, dt, vt, tx, ty, out);
   }
 };
@@ -173,7 +183,7 @@ struct RollingViscousCoulomb {
     const double w = c.omega_i - c.omega_j;
     const double aw = std::abs(w);
     const double mag =
-        std::min({p.k_roll * aw, p.mu_roll * c.r_eff * fn, aw / ((c.inv_i_i + c.inv_i_j) * dt)});
+        std::min({p.k_roll * aw, p.mu_roll * c.r_eff * fn, p.viscous_cap * aw / ((c.inv_i_i + c.inv_i_j) * dt)});
     const double m = w > 0 ? -mag : mag;  // on i
     out.tz_i += m;
     out.tz_j -= m;

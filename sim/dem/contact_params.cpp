@@ -28,6 +28,7 @@ void validate(const ContactParams& p, const char* key) {
   need(p.mu >= 0, "mu", "friction coefficient must be >= 0");
   need(p.mu_roll >= 0, "mu_roll", "rolling friction coefficient must be >= 0");
   need(p.k_roll >= 0, "k_roll", "rolling regularisation must be >= 0");
+  need(p.viscous_cap > 0 && p.viscous_cap <= 1, "viscous_cap", "the viscous cap fraction must lie in (0, 1]");
 }
 
 double contact_time_factor(double zeta) {

@@ -41,6 +41,10 @@ struct ContactParams {
   double mu = 0.3;              // Coulomb friction coefficient (Table 1)
   double mu_roll = 0.1;         // rolling friction coefficient mu_omega (Table 1: mu = 3 mu_omega)
   double k_roll = 1.1e4;        // rolling viscous regularisation k_omega, N m s per m (0.1 kn)
+  // Fraction f of the one-step caps m_t/dt (shear) and I_r/dt (rolling) on the viscous terms,
+  // (0, 1]. 1: each contact alone is brought to rest in one step (the releases so far); grains
+  // with several contacts then overshoot into a bounded jitter (contact_law.hpp). 0.25: stable.
+  double viscous_cap = 1.0;
   bool has_shear = true;        // false: frictionless (no tangential code runs)
   bool has_rolling = true;      // false: no rolling-friction code runs
 };

@@ -44,10 +44,12 @@ std::string scene_key_of(const SceneSpec& s, const DomainError& e) {
     if (p == "bed.mean_diameter" || p == "bed.polydispersity") return "grains." + p.substr(4);
     if (p == "bed.height") return "grains.bed_height";
     if (p == "bed.width") return "domain.size";
+    if (p == "bed.contact.viscous_cap") return "grains.deposition_viscous_cap";
     // contact law parameters ("grains.contact.kn", "bed.contact.mu", ...)
     static const std::pair<const char*, const char*> kContact[] = {
         {".kn", "grains.kn"}, {".ks", "grains.ks"}, {".kt", "grains.kt"}, {".mu", "grains.friction"},
-        {".mu_roll", "grains.rolling_friction"}, {".k_roll", "grains.rolling_viscosity"}};
+        {".mu_roll", "grains.rolling_friction"}, {".k_roll", "grains.rolling_viscosity"},
+        {".viscous_cap", "grains.viscous_cap"}};
     for (auto& [tail, key] : kContact)
       if (ends_with(p, tail)) return key;
     if (ends_with(p, "damping_ratio") || p == "restitution")

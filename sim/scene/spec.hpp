@@ -72,6 +72,7 @@ struct ContactSpec {
   double friction = 0.3;          // Coulomb mu
   double rolling_friction = 0;    // mu_omega (needs effect rolling_friction)
   double rolling_viscosity = 0;   // k_omega
+  double viscous_cap = 1.0;       // fraction of the one-step caps (dem::ContactParams::viscous_cap)
   bool operator==(const ContactSpec&) const = default;
 };
 
@@ -88,6 +89,7 @@ struct GrainsSpec {
   double dt_safety = 50;      // DEM steps per contact duration
   double settle_time = 0;     // s of grains-only settling before the fluid starts (onset scenes)
   double deposition_damping = 0;  // Cundall local damping of a generated bed's deposition (0: none)
+  double deposition_viscous_cap = 1.0;  // the deposition's viscous cap fraction (ContactParams::viscous_cap)
   // Outlet sides hold the grains like the mould of the test rig (a DEM wall the fluid does not
   // see); false lets grains leave through them (they are then reported as having left).
   bool contain_at_outlets = true;

@@ -66,6 +66,7 @@ dem::BedSpec bed_spec_of(const scene::SceneSpec& s) {
   b.contact.kn = s.grains.contact.kn;
   b.contact.ks = s.grains.contact.ks;
   b.contact.mu = s.grains.contact.friction;
+  b.contact.viscous_cap = s.grains.deposition_viscous_cap;
   b.contact.has_rolling = false;
   // settled when the fastest grain stays below 2 % of sqrt(g D_mean) (~3.4 mm/s for 3 mm grains)
   // for 0.02 s: the residual creep of the regularised friction is ~1e-3 m/s (dem/bed.hpp).

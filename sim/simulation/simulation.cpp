@@ -85,6 +85,7 @@ Simulation::Simulation(scene::SceneSpec spec, const dem::BedProgressFn& bed_prog
     cfg.grain.has_shear = ct.friction > 0 && ct.ks > 0;
     cfg.grain.mu_roll = ct.rolling_friction;
     cfg.grain.k_roll = ct.rolling_viscosity;
+    cfg.grain.viscous_cap = ct.viscous_cap;
     cfg.grain.has_rolling = s.has(Effect::RollingFriction) && ct.rolling_friction > 0;
     if (ct.eta_n) {
       double m_star = dem::smallest_pair_mass(gr.rmin, s.grains.density);

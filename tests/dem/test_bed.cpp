@@ -338,25 +338,32 @@ TEST_CASE("Cundall local damping: free fall at g (1 - alpha), none at alpha = 0"
   }
 }
 
-TEST_CASE("a damped deposition settles in fewer steps into an equally tight bed", "[validation]") {
+TEST_CASE("a damped or stably capped deposition settles in fewer steps into an equally tight bed",
+          "[validation]") {
   // Same checks as the undamped bed above (count within 25 % of packing 0.82, overlaps < 5 % R,
-  // centres below the target height): local damping alpha = 0.3 (DemConfig::local_damping)
-  // changes how the bed comes to rest, not what a resting bed is.
-  BedSpec spec = small_spec(7);
-  spec.local_damping = 0.3;
-  const Bed damped = build_bed(spec);
-  const Bed& plain = small_bed();
-  INFO("steps: damped " << damped.steps << ", undamped " << plain.steps);
-  CHECK(damped.steps < plain.steps);
-  const Disks& d = damped.disks;
-  const double n_est = 0.82 * 0.06 * 0.03 / (0.25 * M_PI * (9e-6 + 1.44e-6 / 12));
-  CHECK(std::abs(d.size() / n_est - 1) < 0.25);
-  double max_ratio = 0;
-  for (std::size_t i = 0; i < d.size(); ++i) CHECK(d.y[i] <= 0.03 + 0.1 * 3e-3);
-  for (const Pair& p : brute_force_pairs(d.x, d.y, d.r, 0.0)) {
-    const double dist = std::hypot(d.x[p.j] - d.x[p.i], d.y[p.j] - d.y[p.i]);
-    max_ratio = std::max(max_ratio, (d.r[p.i] + d.r[p.j] - dist) / std::min(d.r[p.i], d.r[p.j]));
+  // centres below the target height), for two ways to bring the bed to rest sooner:
+  //  - local damping alpha = 0.3 (DemConfig::local_damping);
+  //  - viscous caps at 0.25 of the one-step caps (ContactParams::viscous_cap): no over-correction
+  //    of grains with several contacts (contact_law.hpp), the spring kt holds the static load.
+  // Both change how the bed comes to rest, not what a resting bed is.
+  for (int variant : {0, 1}) {
+    BedSpec spec = small_spec(7);
+    if (variant == 0) spec.local_damping = 0.3;
+    else spec.contact.viscous_cap = 0.25;
+    const Bed bed = build_bed(spec);
+    const Bed& plain = small_bed();
+    INFO((variant == 0 ? "damped" : "capped") << " steps " << bed.steps << ", plain " << plain.steps);
+    CHECK(bed.steps < plain.steps);
+    const Disks& d = bed.disks;
+    const double n_est = 0.82 * 0.06 * 0.03 / (0.25 * M_PI * (9e-6 + 1.44e-6 / 12));
+    CHECK(std::abs(d.size() / n_est - 1) < 0.25);
+    double max_ratio = 0;
+    for (std::size_t i = 0; i < d.size(); ++i) CHECK(d.y[i] <= 0.03 + 0.1 * 3e-3);
+    for (const Pair& p : brute_force_pairs(d.x, d.y, d.r, 0.0)) {
+      const double dist = std::hypot(d.x[p.j] - d.x[p.i], d.y[p.j] - d.y[p.i]);
+      max_ratio = std::max(max_ratio, (d.r[p.i] + d.r[p.j] - dist) / std::min(d.r[p.i], d.r[p.j]));
+    }
+    CHECK(max_ratio < 0.05);
+    CHECK(bed.final_max_speed < 0.01 * std::sqrt(9.81 * 3e-3));
   }
-  CHECK(max_ratio < 0.05);
-  CHECK(damped.final_max_speed < 0.01 * std::sqrt(9.81 * 3e-3));
 }

@@ -486,3 +486,55 @@ TEST_CASE("the spring reading picks its law, keeps history and refuses ks > kn",
   CHECK_NOTHROW(validate(p));
 }
 
+
+TEST_CASE("viscous caps on a grain with six held contacts: f = 1 jitters, f = 0.25 comes to rest",
+          "[validation]") {
+  // A Table-1 disk held in a ring of six fixed disks (hex directions, each pressed in by
+  // 0.01 R), no gravity, spun at w0 = 1 rad/s. The six tangential forces cancel in the net force,
+  // so only the rotation moves. Against a held neighbour m_t = m/3 (1/m_t = 1/m + R^2/I), and
+  // each contact's viscous force is capped at f m_t |v_t|/dt (contact_law.hpp), so while the cap
+  // is active (ks = 1.1e5 >> f m_t/dt ~ 500 N s/m) the symplectic step gives
+  //   w(n+1) = w(n) (1 - 6 f m_t R^2/I) = w(n) (1 - 4 f):
+  // f = 1 multiplies w by -3 each step until Coulomb (6 mu F_n R) bounds it: a jitter that never
+  // decays; f = 0.25 brings it to rest in one step. Rolling friction alone (I_r = I against a
+  // held disk): w(n+1) = w(n) (1 - 6 f), -5 at f = 1, -0.5 at f = 0.25 (decays as 0.5^n).
+  // Checked after 20,000 steps (0.2 s): f = 1 still spins at > 1e-3 rad/s and alternates sign;
+  // f = 0.25 below 1e-12 rad/s.
+  ThreadGuard tg(1);
+  const double dt = 1e-5;
+  for (bool rolling : {false, true})
+    for (double f : {1.0, 0.25}) {
+      CAPTURE(rolling, f);
+      Disks d;
+      d.add(0.5, 0.5, kR, kRho);
+      const double r_out = 0.9 * kR, dist = kR + r_out - 0.01 * kR;
+      for (int k = 0; k < 6; ++k) {
+        const double a = k * kPi / 3;
+        const std::size_t j = d.add(0.5 + dist * std::cos(a), 0.5 + dist * std::sin(a), r_out, kRho);
+        d.inv_mass[j] = 0;
+        d.inv_inertia[j] = 0;
+      }
+      d.omega[0] = 1.0;
+      DemConfig cfg;
+      cfg.grain.damping_ratio = 0.5;
+      cfg.grain.has_shear = !rolling;
+      cfg.grain.has_rolling = rolling;
+      cfg.grain.viscous_cap = f;
+      cfg.wall = cfg.grain;
+      DemSolver s(d, cfg);
+      double prev = 0;
+      int flips = 0;
+      for (int i = 0; i < 20000; ++i) {
+        s.step(dt);
+        if (i >= 19000 && d.omega[0] * prev < 0) ++flips;
+        prev = d.omega[0];
+      }
+      CHECK(std::abs(d.vx[0]) < 1e-12);  // the ring holds the centre in place
+      if (f == 1.0) {
+        CHECK(std::abs(d.omega[0]) > 1e-3);
+        CHECK(flips > 500);
+      } else {
+        CHECK(std::abs(d.omega[0]) < 1e-12);
+      }
+    }
+}
