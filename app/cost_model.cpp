@@ -125,8 +125,9 @@ CostPrediction predict(const CostInputs& in, const CostCoefficients& c) {
   // settled after 59 min at 2 threads against 126 s predicted (2026-12-16).
   if (in.generated_grains > 0 && in.generated_diameter > 0 && in.generated_diameter < 2.5e-3)
     p.note = "the bed deposition estimate is fitted to 3 mm grains: beds of finer grains took 3-22x it (2 mm) and "
-             "more than 25x (1 mm, not finished after 59 min on 2 cores); deposit once with `jeterosion bed` and "
-             "pass the file as grains.bed";
+             "more than 25x (1 mm, not finished after 59 min on 2 cores); grains.deposition_viscous_cap = 0.25 "
+             "settles them sooner (docs/contact_law.md); deposit once with `jeterosion bed` and pass the file as "
+             "grains.bed";
   p.stage_s["settle"] = in.settle_steps * (in.grains * c.c_grain_dry + c.c_dem_step);
   if (in.fluid) {
     p.stage_s["lbm"] = in.steps * in.cells * cc;

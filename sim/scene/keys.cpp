@@ -242,7 +242,7 @@ std::vector<Key> build_table() {
           .dyn([](const SceneSpec& s, std::size_t) { return Value(rolling(s) ? 0.1 * s.grains.contact.kn : 0.0); }, "0.1 kn with effect rolling_friction, else 0")
           .range(0, kInf)
           .getter([](const SceneSpec& s, std::size_t) { return rolling(s) ? std::optional<Value>(s.grains.contact.rolling_viscosity) : std::nullopt; }),
-      K("grains", "viscous_cap", T::Number, "", "fraction of the one-step cap on the viscous shear and rolling terms, in the run (1: the releases so far, grains with 3+ contacts jitter; 0.25: stable, but the law without kt then creeps 4x faster under a steady load; docs/contact_law.md)", JE_FIELD(s.grains.contact.viscous_cap)).def(1.0).range(0, 1, true),
+      K("grains", "viscous_cap", T::Number, "", "fraction of the one-step cap on the viscous shear and rolling terms, in the run (1: the releases so far, grains with 3+ contacts jitter; 0.25: stable, a bed deposited at 1 then rests; docs/contact_law.md)", JE_FIELD(s.grains.contact.viscous_cap)).def(1.0).range(0, 1, true),
       K("grains", "hydraulic_radius_factor", T::Number, "", "radius the fluid sees / contact radius", JE_FIELD(s.grains.hydraulic_radius_factor)).def(0.8).range(0, 1, true),
       K("grains", "dt_safety", T::Number, "steps per contact", "DEM steps per contact duration", JE_FIELD(s.grains.dt_safety)).def(50.0).range(5, 1e4),
       K("grains", "settle_time", T::Number, "s", "grains-only settling before the fluid starts", JE_FIELD(s.grains.settle_time)).def(0.0).range(0, kInf),
