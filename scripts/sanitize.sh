@@ -42,6 +42,11 @@ export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
 #   tau 0.51: 0.25 s of the erosion-onset scene at low viscosity, a physics regression (18 s
 #   under ASan, the last test to finish, on the CI path); its code paths are the coupled step's,
 #   which the shorter coupled tests cover under ASan
-EXCLUDE="mpirun|tau 0.51"
+#   three DEM tests whose code runs in the other bed tests under ASan (deposition, both phases,
+#   progress, damped and undamped integrate) and whose own point is not memory but determinism or
+#   step counts: "bed builder is deterministic" (18 s under ASan), "a damped or stably capped
+#   deposition" (14 s), "DEM stability map, fast subset" (21 s); they keep running in Release.
+#   Cut for the CI budget (local fresh-clone CI 1,147 s of 1,200 on 2026-12-17)
+EXCLUDE="mpirun|tau 0.51|bed builder is deterministic|a damped or stably capped deposition|DEM stability map, fast subset"
 cd build-asan
 ctest --output-on-failure -j"$(nproc)" --timeout 1500 -L fast -E "$EXCLUDE"
