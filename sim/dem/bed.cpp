@@ -76,7 +76,7 @@ double relax(DemSolver& solver, const Disks& d, double dt, double v_stop, double
           std::to_string(p.fastest) + " at x = " + std::to_string(p.fastest_x) + " m, " +
           std::to_string(p.fastest_depth_d) + " D below the top) still above " + std::to_string(v_stop) +
           " m/s after " + std::to_string(t) + " s (build_bed). Likely cause: the jitter of grains with several contacts under the one-step "
-          "viscous caps (deepest, most loaded grains first; fine beds). Fix: grains.viscous_cap = 0.25 "
+          "viscous caps (deepest, most loaded grains first; fine beds). Fix: grains.deposition_viscous_cap = 0.25 "
           "(stable caps, docs/contact_law.md), or grains.deposition_damping.");
     }
   }
