@@ -9,8 +9,12 @@
 //    friction but a damping ratio of at least 0.5 (e <= 0.3) so the grains stop sooner, and
 //    with a tangential spring kt = kn/3 when the material has none: the purely viscous law
 //    creeps at ~F_t dt/m_t (contact_law.hpp), ~3e-3 m/s deep in the paper bed, and would
-//    never meet the rest criterion. Rolling friction is kept: without it grains on the
-//    surface keep rolling and the paper bed took > 7 min to meet the criterion (vs 3.6 min).
+//    never meet the rest criterion. Rolling friction is kept when contact.has_rolling (the
+//    ContactParams default): without it grains on the surface keep rolling and the paper bed
+//    took > 7 min to meet the criterion (vs 3.6 min). NOTE: the beds of scenes
+//    (sim::bed_spec_of) have been deposited without it since the first release, so their last
+//    grains above the criterion are often surface grains (1 mm bed at viscous_cap 0.25: 1-6 D
+//    deep); kept so every scene's bed keeps its bits.
 //    Relaxed until the largest grain speed stays below settle_speed_fraction * sqrt(g D_mean)
 //    for settle_hold_time.
 // 4. Fill to the target height, then trim: grains whose CENTRE lies above `height` are
