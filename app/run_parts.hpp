@@ -38,12 +38,13 @@ inline dem::BedProgressFn bed_progress_printer(double every_s = 10.0) {
     const double t = now_s();
     if (t - last < every_s) return;
     last = t;
+    const dem::FastestGrain f = p.disks ? dem::fastest_grain(*p.disks) : dem::FastestGrain{};
     std::fprintf(stderr,
                  "  bed deposition: phase %d of 2 (%s), %.3g s simulated, %zu DEM steps, %zu grains, fastest "
                  "%.3g m/s (grain %zu at x = %.4g m, %.1f D below the top; settled below %.3g m/s held %.3g s: %.0f %%), "
                  "%.0f s wall\n",
                  p.phase, p.phase == 1 ? "fall and settle" : "trimmed to the bed height, settle again", p.time_s,
-                 p.steps, p.grains, p.max_speed, p.fastest, p.fastest_x, p.fastest_depth_d, p.stop_speed, p.hold_s,
+                 p.steps, p.grains, p.max_speed, f.index, f.x, f.depth_d, p.stop_speed, p.hold_s,
                  p.hold_s > 0 ? 100.0 * std::min(1.0, p.calm_s / p.hold_s) : 0.0, t - t0);
   };
 }

@@ -40,23 +40,6 @@ void check(const BedSpec& s) {
   validate(s.contact, "bed.contact");
 }
 
-BedProgress progress_of(const Disks& d, int phase, double t, double vmax, double v_stop, double calm,
-                        double hold_time, std::size_t steps) {
-  BedProgress p{phase, t, vmax, v_stop, calm, hold_time, d.size(), steps};
-  double best = -1, top = 0, dsum = 0;
-  for (std::size_t i = 0; i < d.size(); ++i) {
-    const double v2 = d.vx[i] * d.vx[i] + d.vy[i] * d.vy[i];
-    if (v2 > best) best = v2, p.fastest = i;
-    top = std::max(top, d.y[i] + d.r[i]);
-    dsum += 2 * d.r[i];
-  }
-  if (d.size() == 0) return p;
-  p.fastest_x = d.x[p.fastest];
-  p.fastest_y = d.y[p.fastest];
-  p.fastest_depth_d = (top - d.y[p.fastest]) / (dsum / d.size());
-  return p;
-}
-
 // Runs until max speed < v_stop for hold_time; returns the time used.
 double relax(DemSolver& solver, const Disks& d, double dt, double v_stop, double hold_time,
              double max_time, std::size_t& steps, int phase, const BedProgressFn& progress) {
@@ -68,22 +51,38 @@ double relax(DemSolver& solver, const Disks& d, double dt, double v_stop, double
     t += kCheckEvery * dt;
     const double vmax = max_speed(d);
     calm = vmax < v_stop ? calm + kCheckEvery * dt : 0.0;
-    if (progress) progress(progress_of(d, phase, t, vmax, v_stop, calm, hold_time, steps));
+    if (progress) progress({phase, t, vmax, v_stop, calm, hold_time, d.size(), steps, &d});
     if (t > max_time) {
-      const BedProgress p = progress_of(d, phase, t, vmax, v_stop, calm, hold_time, steps);
+      const FastestGrain f = fastest_grain(d);
       throw InstabilityError(
           "bed deposition did not settle: max grain speed " + std::to_string(vmax) + " m/s (grain " +
-          std::to_string(p.fastest) + " at x = " + std::to_string(p.fastest_x) + " m, " +
-          std::to_string(p.fastest_depth_d) + " D below the top) still above " + std::to_string(v_stop) +
-          " m/s after " + std::to_string(t) + " s (build_bed). Likely cause: the jitter of grains with several contacts under the one-step "
-          "viscous caps (deepest, most loaded grains first; fine beds). Fix: grains.deposition_viscous_cap = 0.25 "
-          "(stable caps, docs/contact_law.md), or grains.deposition_damping.");
+          std::to_string(f.index) + " at x = " + std::to_string(f.x) + " m, " +
+          std::to_string(f.depth_d) + " D below the top) still above " + std::to_string(v_stop) +
+          " m/s after " + std::to_string(t) + " s (build_bed). Likely cause: the jitter of grains with "
+          "several contacts under the one-step viscous caps (deepest, most loaded grains first; fine "
+          "beds). Fix: grains.deposition_viscous_cap = 0.25 (stable caps, docs/contact_law.md), or "
+          "grains.deposition_damping.");
     }
   }
   return t;
 }
 
 }  // namespace
+
+FastestGrain fastest_grain(const Disks& d) {
+  FastestGrain f;
+  if (d.size() == 0) return f;
+  double best = -1, top = 0, dsum = 0;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const double v2 = d.vx[i] * d.vx[i] + d.vy[i] * d.vy[i];
+    if (v2 > best) best = v2, f.index = i;
+    top = std::max(top, d.y[i] + d.r[i]);
+    dsum += 2 * d.r[i];
+  }
+  f.x = d.x[f.index];
+  f.depth_d = (top - d.y[f.index]) / (dsum / d.size());
+  return f;
+}
 
 Bed build_bed(const BedSpec& spec, const BedProgressFn& progress) {
   check(spec);

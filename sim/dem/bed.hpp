@@ -73,11 +73,18 @@ struct BedProgress {
   double max_speed = 0, stop_speed = 0;  // m/s
   double calm_s = 0, hold_s = 0;
   std::size_t grains = 0, steps = 0;  // steps: DEM steps of both phases so far
-  // The fastest grain (index in this phase's disks), where it is (m) and how deep below the
-  // highest grain top (in mean diameters): a surface grain rolling or a deep one creeping.
-  std::size_t fastest = 0;
-  double fastest_x = 0, fastest_y = 0, fastest_depth_d = 0;
+  // This phase's grains, valid during the call only: fastest_grain(*disks) tells a surface grain
+  // rolling from a deep one creeping, at O(N) serial cost, so only for a line actually printed.
+  const Disks* disks = nullptr;
 };
+
+// The fastest grain of a set (its index), where it is (x, m) and how deep its centre lies below
+// the highest grain top, in mean diameters.
+struct FastestGrain {
+  std::size_t index = 0;
+  double x = 0, depth_d = 0;
+};
+FastestGrain fastest_grain(const Disks& d);
 // Called every 20 DEM steps (the speed check); it should throttle itself (app/ prints every
 // few seconds of wall time). An empty function costs nothing.
 using BedProgressFn = std::function<void(const BedProgress&)>;

@@ -6,8 +6,9 @@
 // and fixed-disk counts, time and step, the scene's key lines (all read before any state is
 // touched, for the refusal messages, which name the keys that differ), the driver's bytes, the
 // state (Archive, sim/io/checkpoint.hpp), and an FNV-1a checksum of everything before it.
-// Cost: one copy of the state into memory and one file write: for a lattice 9 x (nx + 2)(ny + 2) x sizeof(T) bytes of populations, plus about 2-3 kB
-// per grain (its contacts, cover cells and links); `check` states the size for a scene.
+// Cost: one copy of the state into memory and one file write: for a lattice
+// 9 x (nx + 2)(ny + 2) x sizeof(T) bytes of populations, plus about 2-3 kB per grain (its
+// contacts, cover cells and links); `check` states the size for a scene.
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
