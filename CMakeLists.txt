@@ -139,8 +139,10 @@ if(JE_BUILD_TESTS)
         # edit-compile-test loop (about 2 min on 2 cores); `slow` = long validation runs (Catch
         # tag [slow]); `study` = the real quick studies (tag [studies], minutes each).
         # scripts/test.sh and CI run all three.
+        # --warn NoTests: a test whose spec matches nothing fails instead of passing silently (a
+        # ';' in a TEST_CASE name cuts its ctest spec in two, and both halves matched nothing).
         catch_discover_tests(test_${mod} WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
-          TEST_SPEC "~[studies]~[slow]~[.]"
+          TEST_SPEC "~[studies]~[slow]~[.]" EXTRA_ARGS --warn NoTests
           PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT ${_timeout} LABELS fast)
         # The slow / study discoveries only for folders whose sources carry the tag (Catch's
         # discovery warns "contains no tests" for an empty spec); the test sources are configure
@@ -160,12 +162,12 @@ if(JE_BUILD_TESTS)
         endforeach()
         if(_has_slow)
           catch_discover_tests(test_${mod} WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
-            TEST_SPEC "[slow]"
+            TEST_SPEC "[slow]" EXTRA_ARGS --warn NoTests
             PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT ${_timeout} LABELS slow)
         endif()
         if(_has_studies)
           catch_discover_tests(test_${mod} WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
-            TEST_SPEC "[studies]"
+            TEST_SPEC "[studies]" EXTRA_ARGS --warn NoTests
             PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT ${_timeout} LABELS study)
         endif()
       endif()

@@ -115,6 +115,9 @@ int main(int argc, char** argv) {
                 "seconds between status lines of the running cases, read from their progress.json "
                 "(default 60; 0: none)")
       ->check(CLI::Range(0.0, 1e6));
+  s->add_option("--only", sw.only,
+                "run only the cases with these values of a grid key: KEY=V1,V2,... (repeatable; every one must "
+                "hold); the others stay for a later sweep in the same --out");
   s->add_flag("--quiet", sw.quiet, "no per-case lines (finished cases, status of the running ones)");
   s->add_flag("--status", sw.status,
               "print where the study in --out stands (each case: finished, its progress, or not started) and run "

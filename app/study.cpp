@@ -1,7 +1,10 @@
 // Study file -> cases: parsing and validation of a study (every case through the scene
 // parser), the Cartesian product of its grid in a fixed order, and the results.csv columns.
 #include <algorithm>
+#include <cctype>
 #include <charconv>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -290,6 +293,67 @@ std::vector<std::string> case_overrides(const Study& s, const Case& c) {
   std::vector<std::string> o = s.fixed_set;
   for (std::size_t a = 0; a < s.grid.size(); ++a) o.push_back(s.grid[a].key + "=" + c.values[a]);
   return o;
+}
+
+namespace {
+// Two grid values name the same point: equal as numbers when both read fully as numbers
+// ("1e-3" and "0.001"), else equal as labels ("\"bgk\"" and bgk).
+bool same_value(const std::string& a, const std::string& b) {
+  auto number = [](const std::string& t, double* v) {
+    if (t.empty()) return false;
+    char* end = nullptr;
+    *v = std::strtod(t.c_str(), &end);
+    return end == t.c_str() + t.size() && std::isfinite(*v);
+  };
+  double x = 0, y = 0;
+  if (number(a, &x) && number(b, &y)) return x == y;
+  return grid_value_label(a) == grid_value_label(b);
+}
+}  // namespace
+
+std::vector<bool> select_cases(const Study& s, const std::vector<Case>& cases, const std::vector<std::string>& only) {
+  std::vector<bool> keep(cases.size(), true);
+  for (const std::string& o : only) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 >= o.size())
+      throw InputError("--only", o, "--only takes KEY=V1,V2,... (a grid key of the study and some of its values), got '" +
+                                        o + "'");
+    const std::string key = o.substr(0, eq);
+    std::size_t a = 0;
+    while (a < s.grid.size() && s.grid[a].key != key) ++a;
+    if (a == s.grid.size()) {
+      std::string keys;
+      for (auto& ax : s.grid) keys += (keys.empty() ? "" : ", ") + ax.key;
+      throw InputError("--only", key, "'" + key + "' is not a grid key of study '" + s.name + "' (" + s.file +
+                                          "); its grid keys: " + keys);
+    }
+    std::vector<std::string> wanted;
+    std::string rest = o.substr(eq + 1);
+    for (std::size_t from = 0;;) {
+      const auto comma = rest.find(',', from);
+      std::string v = rest.substr(from, comma == std::string::npos ? std::string::npos : comma - from);
+      while (!v.empty() && std::isspace((unsigned char)v.front())) v.erase(v.begin());
+      while (!v.empty() && std::isspace((unsigned char)v.back())) v.pop_back();
+      if (v.empty()) throw InputError("--only", key, "empty value in '" + o + "'");
+      bool on_axis = false;
+      for (auto& g : s.grid[a].values) on_axis = on_axis || same_value(v, g);
+      if (!on_axis) {
+        std::string vals;
+        for (auto& g : s.grid[a].values) vals += (vals.empty() ? "" : ", ") + grid_value_label(g);
+        throw InputError("--only", key, "'" + v + "' is not a value of grid key '" + key + "' in study '" + s.name +
+                                            "'; its values: " + vals);
+      }
+      wanted.push_back(v);
+      if (comma == std::string::npos) break;
+      from = comma + 1;
+    }
+    for (std::size_t k = 0; k < cases.size(); ++k) {
+      bool hit = false;
+      for (auto& v : wanted) hit = hit || same_value(v, cases[k].values[a]);
+      keep[k] = keep[k] && hit;
+    }
+  }
+  return keep;
 }
 
 bool case_is_final(const std::string& status, int exit_code) {

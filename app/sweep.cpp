@@ -25,12 +25,18 @@ int sweep_main(const SweepOptions& opt) {
 
   Study study;
   std::vector<Case> cases;
+  std::vector<bool> selected;
   int bad = 0;
   try {
     if (opt.jobs < 1) throw InputError("--jobs", "--jobs", "--jobs must be >= 1");
     if (opt.threads_per_case < 1) throw InputError("--threads", "--threads", "--threads must be >= 1");
     study = load_study(opt.study_file);
     cases = expand_cases(study);
+    selected = select_cases(study, cases, opt.only);
+    if (opt.force && !opt.only.empty())
+      throw InputError("--force", "--force",
+                       "--force discards the results of every case of the study, also those --only leaves out; "
+                       "to redo some cases, remove their rows from results.csv (or their folders) and resume");
   } catch (const InputError& e) {
     if (root || !mpi.on) std::fprintf(stderr, "%s: %s: %s\n", e.where.c_str(), e.key.empty() ? "-" : e.key.c_str(), e.what());
     else std::fprintf(stderr, "[rank %d] %s: %s: %s\n", mpi.rank, e.where.c_str(), e.key.c_str(), e.what());
@@ -70,11 +76,23 @@ int sweep_main(const SweepOptions& opt) {
   }
   if (int f = mpi.max_all(fail)) return f;
   mpi.bcast(pending);
+  // --only: the unfinished cases it leaves out wait for a later sweep (same list on every rank).
+  std::size_t left_out = 0;
+  {
+    std::size_t kept = 0;
+    for (const int k : pending)
+      if (selected[std::size_t(k)]) pending[kept++] = k;
+    left_out = pending.size() - kept;
+    pending.resize(kept);
+  }
   store.to_run = int(pending.size());
-  if (root && !opt.quiet)
+  if (root && !opt.quiet) {
     std::printf("jeterosion sweep: study '%s': %zu case(s), %zu to run, %d job(s)%s, %d thread(s) per case\n",
                 study.name.c_str(), cases.size(), pending.size(), opt.jobs,
                 mpi.on ? (" on each of " + std::to_string(mpi.size) + " MPI ranks").c_str() : "", opt.threads_per_case);
+    if (left_out)
+      std::printf("jeterosion sweep: --only leaves %zu unfinished case(s) for later\n", left_out);
+  }
 
   // Round-robin over ranks: the same pending list on every rank, no dispatcher round trips.
   std::vector<const Case*> mine;
@@ -111,6 +129,9 @@ int sweep_main(const SweepOptions& opt) {
                  store.rows.size(), cases.size());
     return 130;
   }
+  if (left_out && root && !opt.quiet)
+    std::printf("jeterosion sweep: %zu case(s) left out by --only are not run yet; the same command without --only "
+                "runs them (finished cases are kept)\n", left_out);
   int failed = 0;
   const int si = int(std::find(store.columns.begin(), store.columns.end(), "status") - store.columns.begin());
   for (auto& [i, r] : store.rows) failed += r[std::size_t(si)] != "ok";

@@ -45,6 +45,11 @@ struct SweepOptions {
   bool quiet = false;         // no per-case progress lines
   double progress_every = 60; // seconds between status lines of the running cases (0: none)
   bool status = false;        // print where the study in out_dir stands and run nothing
+  // Run only the cases whose value on each named grid axis is one of those listed
+  // ("grains.mean_diameter=2e-3,3e-3"; every entry must hold). The study stays whole: case ids,
+  // results.csv, summary and plots are those of the full grid; the cases left out are run by a
+  // later sweep without --only (or with other values) in the same --out.
+  std::vector<std::string> only;
 };
 
 // Runs the whole study. Exit codes: 0 every case ok, 1 some case failed (recorded in
@@ -87,6 +92,10 @@ Study parse_study_text(const std::string& text, const std::string& file_name,
                        const std::string& base_dir, bool check_scene = true);
 
 std::vector<Case> expand_cases(const Study& s);            // Cartesian product, fixed order
+// `sweep --only`: per case, whether it is selected (all true for no entries). Each entry is
+// KEY=V1,V2,... with KEY a grid key and every V one of its values, compared as numbers where
+// both read as numbers (1e-3 = 0.001), else as labels. Throws je::InputError{"--only", key, ...}.
+std::vector<bool> select_cases(const Study& s, const std::vector<Case>& cases, const std::vector<std::string>& only);
 std::vector<std::string> case_overrides(const Study& s, const Case& c);  // fixed set, then grid
 std::string grid_value_label(const std::string& toml_text);  // "\"bgk\"" -> bgk
 

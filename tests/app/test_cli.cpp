@@ -186,7 +186,7 @@ TEST_CASE("run --threads outside 1..4x hardware threads exits 2, never a signal"
   CHECK(run("run " + kPile + " --out " + tmpdir("threads1") + " --quiet --threads 1") == 0);
 }
 
-TEST_CASE("run --force replaces only a folder with the run marker; a file or a foreign folder is kept", "[integration]") {
+TEST_CASE("run --force replaces only a folder with the run marker, a file or a foreign folder is kept", "[integration]") {
   std::string err;
   // a plain file
   std::string file = tmpdir("force_file");
@@ -240,7 +240,7 @@ TEST_CASE("a directory as the scene is named as such (exit 2)", "[integration]")
   CHECK(err.find("is a directory") != std::string::npos);
 }
 
-TEST_CASE("series are on disk as the run goes: a SIGKILLed run keeps them; render falls back to last_good", "[integration]") {
+TEST_CASE("series are on disk as the run goes: a SIGKILLed run keeps them, render falls back to last_good", "[integration]") {
   // free_jet_ci for 0.3 s simulated (a few seconds wall); killed after its first outputs
   std::string out = tmpdir("killed");
   const std::string cmd = kBin + " run " + kScenes + "free_jet_ci.toml --out " + out +
@@ -275,7 +275,7 @@ TEST_CASE("series are on disk as the run goes: a SIGKILLed run keeps them; rende
   CHECK(fs::exists(out + "/rerender/last_good_speed.png"));
 }
 
-TEST_CASE("no state is written after the guard has seen it go bad; the diagnosis names the fluid", "[integration]") {
+TEST_CASE("no state is written after the guard has seen it go bad, the diagnosis names the fluid", "[integration]") {
   // A periodic box accelerated by a uniform body force a: u = a t exactly, so the local Mach
   // number a t sqrt(3) / c crosses the guard's 0.35 at t* = 0.35 c / (sqrt(3) a) = 0.2021 s.
   // Outputs every 0.0137 s fall between the plan's guard checks (every 200 steps = 0.02 s): the
@@ -521,7 +521,7 @@ TEST_CASE("a run stopped at onset prints the event and a results block on stdout
   fs::remove(scene);
 }
 
-TEST_CASE("check prints the grain count, the memory estimate and the domain snapping; notes are not warnings",
+TEST_CASE("check prints the grain count, the memory estimate and the domain snapping, notes are not warnings",
           "[integration]") {
   std::string out, err;
   // a generated bed: estimated from its area and sizes (nothing is deposited by check)
@@ -546,7 +546,7 @@ TEST_CASE("check prints the grain count, the memory estimate and the domain snap
   fs::remove(scene);
 }
 
-TEST_CASE("movie takes --fps and --out; a failed movie after run --movie is an error with exit code 4",
+TEST_CASE("movie takes --fps and --out, a failed movie after run --movie is an error with exit code 4",
           "[integration]") {
   const std::string scene = launch_scene("movie"), dir = tmpdir("movie_run");
   std::string out, err;

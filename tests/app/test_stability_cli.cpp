@@ -44,7 +44,7 @@ std::string error_line(const std::string& err) {
 
 }  // namespace
 
-TEST_CASE("check and run refuse fluid.s_e = 2 with the same message; run writes nothing", "[unit]") {
+TEST_CASE("check and run refuse fluid.s_e = 2 with the same message, run writes nothing", "[unit]") {
   const std::string out = base("se");
   fs::remove_all(out);
   std::string e_check, e_run;

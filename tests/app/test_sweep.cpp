@@ -172,6 +172,86 @@ TEST_CASE("bad study input names file, line and key", "[unit]") {
   }
 }
 
+TEST_CASE("sweep --only selects cases by grid values, and bad entries name the key", "[unit]") {
+  const Study s = parse_study_text(tiny_study("0.3, 0.6", "1, 2, 3") + "", "t.toml", ".", false);
+  const auto cases = expand_cases(s);  // restitution slowest: c000-c002 at 0.3, c003-c005 at 0.6
+  REQUIRE(cases.size() == 6);
+  auto picked = [&](const std::vector<std::string>& only) {
+    const auto keep = select_cases(s, cases, only);
+    REQUIRE(keep.size() == cases.size());
+    std::string ids;
+    for (std::size_t k = 0; k < keep.size(); ++k)
+      if (keep[k]) ids += std::to_string(k);
+    return ids;
+  };
+  CHECK(picked({}) == "012345");
+  CHECK(picked({"scene.seed=1,3"}) == "0235");
+  CHECK(picked({"grains.restitution=0.60"}) == "345");        // compared as numbers
+  CHECK(picked({"grains.restitution=6e-1", "scene.seed=2"}) == "4");  // every entry must hold
+  CHECK(picked({"scene.seed= 2 , 3"}) == "1245");              // blanks around values ignored
+  struct Bad { std::string entry, key, words; };
+  for (const Bad& b : std::vector<Bad>{{"scene.sed=1", "scene.sed", "not a grid key"},
+                                       {"grains.friction=0.4", "grains.friction", "its grid keys: grains.restitution, scene.seed"},
+                                       {"scene.seed=4", "scene.seed", "its values: 1, 2, 3"},
+                                       {"scene.seed=1,", "scene.seed", "empty value"},
+                                       {"scene.seed", "scene.seed", "KEY=V1,V2"},
+                                       {"=1", "=1", "KEY=V1,V2"}}) {
+    INFO(b.entry);
+    try {
+      select_cases(s, cases, {b.entry});
+      FAIL("no error");
+    } catch (const je::InputError& e) {
+      CHECK(e.where == "--only");
+      CHECK(e.key == b.key);
+      CHECK_THAT(e.what(), Catch::Contains(b.words));
+    }
+  }
+}
+
+TEST_CASE("sweep --only runs the selected cases, and a later sweep without it runs the rest", "[integration]") {
+  fs::path d = fresh_dir("only");
+  write(d / "study.toml", tiny_study("0.3, 0.6", "1, 2"));
+  SweepOptions o;
+  o.study_file = (d / "study.toml").string();
+  o.out_dir = (d / "out").string();
+  o.jobs = 2;
+  o.exe = fake_runner(d).string();
+  o.quiet = true;
+  o.only = {"scene.seed=2"};
+  CHECK(sweep_main(o) == 0);
+  CsvTable t = CsvTable::read((d / "out/results.csv").string());
+  REQUIRE(t.rows() == 2);
+  CHECK(t.at(0)[0] == "c001_grains.restitution=0.3_scene.seed=2");  // ids of the full grid
+  CHECK(t.at(1)[0] == "c003_grains.restitution=0.6_scene.seed=2");
+  CHECK(fs::is_regular_file(d / "out/summary.csv"));  // summary of what has finished
+  const std::string log1 = slurp(d / "out/runs.log");
+  CHECK(std::count(log1.begin(), log1.end(), '\n') == 2);
+
+  // --force with --only would discard the cases --only leaves out: refused, nothing touched.
+  o.force = true;
+  CHECK(sweep_main(o) == 2);
+  CHECK(CsvTable::read((d / "out/results.csv").string()).rows() == 2);
+  o.force = false;
+  // A bad entry: exit 2, nothing run.
+  o.only = {"scene.seed=7"};
+  CHECK(sweep_main(o) == 2);
+  CHECK(slurp(d / "out/runs.log") == log1);
+
+  o.only.clear();  // the rest: only the two cases not run yet
+  CHECK(sweep_main(o) == 0);
+  t = CsvTable::read((d / "out/results.csv").string());
+  REQUIRE(t.rows() == 4);
+  std::map<std::string, int> runs;
+  std::istringstream log(slurp(d / "out/runs.log"));
+  for (std::string line; std::getline(log, line);) ++runs[fs::path(line).filename().string()];
+  CHECK(runs.size() == 4);
+  for (auto& [id, n] : runs) {
+    INFO(id);
+    CHECK(n == 1);
+  }
+  fs::remove_all(d);
+}
+
 TEST_CASE("grid values are checked against the base scene before anything runs", "[unit]") {
   // A typo in a grid key and an out-of-range value: both found at parse time, with the study line.
   std::string typo = tiny_study("0.3", "1");
@@ -195,7 +275,7 @@ TEST_CASE("grid values are checked against the base scene before anything runs",
   CHECK(expand_cases(s).size() == 4);
 }
 
-TEST_CASE("every shipped study parses; against its base scene when that scene exists", "[unit]") {
+TEST_CASE("every shipped study parses, against its base scene when that scene exists", "[unit]") {
   int n = 0;
   for (auto& e : fs::directory_iterator(kStudies)) {
     if (e.path().extension() != ".toml" || e.path().filename() == "tiny_scene.toml") continue;
@@ -504,7 +584,7 @@ TEST_CASE("tiny real study with --jobs 2 runs every case with jeterosion run", "
   fs::remove_all(d);
 }
 
-TEST_CASE("sweep --status: each case finished, started (its progress) or not started; reads only", "[unit]") {
+TEST_CASE("sweep --status: each case finished, started (its progress) or not started, reads only", "[unit]") {
   fs::path d = fresh_dir("status");
   write(d / "study.toml", tiny_study("0.3, 0.6", "1"));
   const Study s = parse_study_text(slurp(d / "study.toml"), "study.toml", d.string(), false);
@@ -532,7 +612,7 @@ TEST_CASE("sweep --status: each case finished, started (its progress) or not sta
   fs::remove_all(d);
 }
 
-TEST_CASE("a running case's status line comes from its progress.json; none without one", "[unit]") {
+TEST_CASE("a running case's status line comes from its progress.json, none without one", "[unit]") {
   fs::path d = fresh_dir("progress");
   CHECK(progress_line("c000", d.string(), 5).empty());  // nothing written yet
   write(d / "progress.json", R"({"simulated_time_s": 4.2, "duration_s": 60.0, "steps": 1000,

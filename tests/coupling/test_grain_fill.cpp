@@ -172,7 +172,7 @@ Run coupled_bed(int threads) {
 
 }  // namespace
 
-TEST_CASE("compiled grain fill equals the general fill (Bouzidi, simple; double, float)",
+TEST_CASE("compiled grain fill equals the general fill (Bouzidi, simple, double, float)",
           "[unit][coupling]") {
   compare_fills<double>(WallScheme::Bouzidi, false, 1e-13);
   compare_fills<double>(WallScheme::Bouzidi, true, 1e-13);

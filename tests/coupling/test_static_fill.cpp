@@ -81,7 +81,7 @@ void compare(WallScheme scheme, double tol) {
 
 }  // namespace
 
-TEST_CASE("static fill equals the general fill for bodies at rest (Bouzidi, simple; double, float)",
+TEST_CASE("static fill equals the general fill for bodies at rest (Bouzidi, simple, double, float)",
           "[unit]") {
   // Reference: the per-body fill of wall_fill.hpp with u_w = 0 (same formulas). Tolerance: a few
   // rounding steps of T (1/(2q) is precomputed instead of divided; sums in another order).

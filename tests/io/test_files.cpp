@@ -52,7 +52,7 @@ TEST_CASE("an atomic write that fails leaves the earlier file and no temporary",
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("CsvTable: numbers and text cells, quoting, comments; a table read back is the table written", "[unit]") {
+TEST_CASE("CsvTable: numbers and text cells, quoting, comments, a table read back is the table written", "[unit]") {
   io::CsvTable t({"case_id", "note", "u_m_per_s"});
   t.comment("units in the column names");
   t.text_row({"c000", "x,y", "0.5"});

@@ -345,7 +345,7 @@ void check_solid_fixup(Collision m, bool forced) {
 
 }  // namespace
 
-TEST_CASE("Solid cells are streamed only; fluid cells get the same bits as without solids",
+TEST_CASE("Solid cells are streamed only, fluid cells get the same bits as without solids",
           "[unit]") {
   // The bulk loop computes every cell as fluid and a fix-up pass stores the pulled values into
   // solid cells (rows with solids only). Pass: every solid slot equals its pulled source value

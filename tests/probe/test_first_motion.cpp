@@ -12,7 +12,7 @@ namespace {
 constexpr double kD = 3e-3, kH = 0.07, kAxis = 0.13;  // paper Table 1: D_mean, H; axis mid-bed
 }
 
-TEST_CASE("creeping grains below threshold never trigger; a jumping grain does, on time", "[validation]") {
+TEST_CASE("creeping grains below threshold never trigger, a jumping grain does, on time", "[validation]") {
   // Reference: micro-slip creep of the regularised Coulomb law, v ~ 1e-6 m/s (header), over
   // a 10 s run moves 1e-5 m = 0.0033 D < 0.1 D: never a first mover. Grain 2 is set in motion
   // at t = 4 s and moves 1 D/s (a sub-second diameter): it crosses 0.1 D at t = 4.1 s; with

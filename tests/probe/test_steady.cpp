@@ -36,7 +36,7 @@ TEST_CASE("Steady stop: an oscillation above the tolerance never becomes steady"
   CHECK(d.steady_time() < 0);
 }
 
-TEST_CASE("Steady stop: needs the whole window covered; a constant is steady after one window", "[steady]") {
+TEST_CASE("Steady stop: needs the whole window covered, a constant is steady after one window", "[steady]") {
   SteadyDetector d(1e-6, 1.0);
   double fired = -1;
   for (double t = 0; t < 5; t += d.sample_interval())

@@ -244,7 +244,7 @@ TEST_CASE("rendering is deterministic: same view, same bits", "[unit]") {
   CHECK(a.rgb == b.rgb);
 }
 
-TEST_CASE("grain fill follows grain speed; dry scenes render without a field", "[unit]") {
+TEST_CASE("grain fill follows grain speed, dry scenes render without a field", "[unit]") {
   // No fluid field (dry DEM scene): plain domain, no colour bar; with grain_colour = speed on
   // [0, 2] m/s a grain at 2 m/s is filled with the grain map's top, one at rest with its
   // bottom, an obstacle grey.

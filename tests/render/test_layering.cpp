@@ -10,7 +10,7 @@
 
 namespace fs = std::filesystem;
 
-TEST_CASE("render includes only sim/view.hpp (and io/files.hpp); sim includes no GL/ImGui/libpng", "[unit]") {
+TEST_CASE("render includes only sim/view.hpp (and io/files.hpp), sim includes no GL/ImGui/libpng", "[unit]") {
   const fs::path root = JE_SOURCE_DIR;
   const std::regex sim_include(R"(#include\s+"sim/([^"]+)\")");
   const std::regex gl_include(R"(#include\s+[<"](GL/|imgui|backends/|png\.h))");

@@ -141,7 +141,7 @@ TEST_CASE("log axes, error bars, vlines, circles, legend, stacked panels", "[uni
   CHECK(dark_pixels(img, PixelRect{geo[0].area.x + geo[0].area.w - 120, geo[0].area.y + 8, 112, 50}) > 20);
 }
 
-TEST_CASE("a second, outer error bar: wider and lighter, dashed where a bound; open markers; caption notes", "[unit]") {
+TEST_CASE("a second, outer error bar: wider and lighter, dashed where a bound, open markers, caption notes", "[unit]") {
   // Fig. 11 shape with a resolution error per point: points at x = 1, 2, 3 with +- 0.1 (seeds)
   // and +- 0.5 (resolution); point 2's outer bar dashed (a bound), point 3 without one, open
   Figure fig;

@@ -52,7 +52,7 @@ TEST_CASE("fewer than 3 cells across an inlet is refused", "[unit]") {
   CHECK_THROWS_AS(units::preflight(s), InputError);
 }
 
-TEST_CASE("tau = 0.501 with BGK is refused; with MRT the message names the limit", "[unit]") {
+TEST_CASE("tau = 0.501 with BGK is refused, with MRT the message names the limit", "[unit]") {
   // nu chosen so that tau = 0.501 at dx = 4.6e-4 m, c = 10 m/s: nu = (0.001/3) c dx
   const double nu = 0.001 / 3 * 10 * 4.6e-4;
   auto s = scene::load_scene(scene_path("free_jet_ci.toml"), {"fluid.collision=bgk", "fluid.viscosity=" + std::to_string(nu)});
@@ -109,7 +109,7 @@ TEST_CASE("the Mach refusal names what sets the speed: initial_velocity, a [[gra
   }
 }
 
-TEST_CASE("an inlet of 2.9999999 cells is 3 cells; a refused one never quotes the current dx as the fix", "[unit]") {
+TEST_CASE("an inlet of 2.9999999 cells is 3 cells, a refused one never quotes the current dx as the fix", "[unit]") {
   // free_jet_ci: dx = 4.6e-4 m; 3 dx = 1.38e-3 m
   CHECK_NOTHROW(units::preflight(scene::load_scene(scene_path("free_jet_ci.toml"), {"inlet.width=1.3799999999e-3"})));
   auto s = scene::load_scene(scene_path("free_jet_ci.toml"), {"inlet.width=1.3799e-3"});
@@ -192,7 +192,7 @@ TEST_CASE("a contact stiffness too soft for the generated bed's weight is refuse
   CHECK_NOTHROW(units::preflight(scene::load_scene(scene_path("erosion_onset.toml"))));
 }
 
-TEST_CASE("every shipped scene passes preflight without warnings; deliberate choices are notes (issue 13 item 7)",
+TEST_CASE("every shipped scene passes preflight without warnings, deliberate choices are notes (issue 13 item 7)",
           "[unit]") {
   // A warning that always appears gets ignored: the shipped scenes must be clean. The paper's own
   // choices (Table 1's Mach 0.104, the sub-cycle cap coupling.max_subcycles = 2) are notes.
@@ -234,7 +234,7 @@ TEST_CASE("Mach between 0.1 and 0.15 is a note stating Ma^2, above 0.15 a warnin
   for (auto& n : q.notes) CHECK(n.find("Mach") == std::string::npos);
 }
 
-TEST_CASE("a sub-cycle cap the scene sets is a note; the default cap reached is a warning", "[unit]") {
+TEST_CASE("a sub-cycle cap the scene sets is a note, the default cap reached is a warning", "[unit]") {
   auto s = scene::load_scene(scene_path("erosion_onset_paper.toml"));
   REQUIRE(s.locations.count("coupling.max_subcycles"));  // the paper's explicit cap of 2
   s.grains.contact.kn *= 2;  // a stiffer contact wants 3 sub-cycles; capped at 2 (still stable)
