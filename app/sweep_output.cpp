@@ -102,8 +102,8 @@ Prepared prepare_output(const Study& s, const SweepOptions& opt, const std::stri
   for (auto& c : cases)
     if (!store.rows.count(c.index)) p.pending.push_back(c.index);
   if (kept && !opt.quiet)
-    std::printf("jeterosion sweep: resuming: %d case(s) already finished, %zu to run%s\n", kept, p.pending.size(),
-                dropped ? " (unfinished or failed ones are redone)" : "");
+    std::printf("jeterosion sweep: resuming: %d case(s) already finished%s\n", kept,
+                dropped ? " (unfinished or failed ones are redone)" : "");  // how many run: sweep_main (--only)
   return p;
 }
 
