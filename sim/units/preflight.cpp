@@ -352,6 +352,19 @@ Preflight preflight(const scene::SceneSpec& s, GrainRange radii) {
                              fmt_up(2 * s.grains.density * phi * s.grains.bed_height * g / 0.05) +
                              " N/m per m (5 % of R) or lower grains.bed_height");
     }
+    // The one-step viscous caps summed over a grain's contacts (docs/contact_law.md): with its
+    // neighbours held, a grain with z contacts has its slip rotation multiplied by (1 - f z 2/3)
+    // (shear) and (1 - f z) (rolling) per DEM step, unstable above f = 3/z and 2/z; a packed bed
+    // has z up to 6, so above f = 1/3 its grains jitter, bounded by Coulomb. Measured on
+    // critical_velocity.toml with the inlet off: 2.3 mm/s of through-flow above the bed at f = 1,
+    // none at 0.25. A note (the default keeps earlier results), for beds in a flow only.
+    const bool bed = (s.grains.mean_diameter > 0 && s.grains.bed_height > 0) || !s.grains.bed_file.empty();
+    if (fluid && s.has(Effect::Coupling) && bed && ct.viscous_cap > 1.0 / 3 && (ct.ks > 0 || ct.rolling_viscosity > 0))
+      p.notes.push_back("grains.viscous_cap = " + fmt(ct.viscous_cap, 3) +
+                        ": a bed grain with 3 or more contacts gets every contact's one-step viscous cap at once and "
+                        "jitters (bounded by Coulomb friction), so the bed creeps and drives a small flow through "
+                        "itself (measured with the inlet off: 2.3 mm/s above the bed at 1, none at 0.25); 0.25 "
+                        "holds it. The default 1 keeps the results of earlier releases (docs/contact_law.md)");
     if (fluid && s.has(Effect::Coupling)) detail::check_cages(s);
     if (fluid && s.has(Effect::Coupling)) detail::check_light_grains(s, radii, p);
     if (fluid && s.has(Effect::Coupling)) detail::check_fast_coupled_grains(s, p);

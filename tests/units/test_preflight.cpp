@@ -369,3 +369,20 @@ TEST_CASE("a sub-cycle count beyond any int is refused, not converted (fuzz regr
     CHECK(std::string(e.what()).find("e+1") != std::string::npos);  // the count itself, in double
   }
 }
+
+// docs/contact_law.md, "The one-step caps on grains with several contacts": above f = 1/3 a bed
+// grain with six contacts over-corrects its rolling slip (1 - f z) and jitters; preflight says so.
+TEST_CASE("a bed in a flow at viscous_cap above 1/3 gets a note naming 0.25, at 0.25 none", "[unit]") {
+  auto noted = [](const units::Preflight& p) {
+    int n = 0;
+    for (auto& s : p.notes) n += s.find("grains.viscous_cap") != std::string::npos && s.find("0.25") != std::string::npos;
+    for (auto& w : p.warnings) CHECK(w.find("grains.viscous_cap") == std::string::npos);
+    return n;
+  };
+  CHECK(noted(units::preflight(scene::load_scene(scene_path("erosion_onset.toml")))) == 1);
+  CHECK(noted(units::preflight(scene::load_scene(scene_path("erosion_onset_paper.toml")))) == 1);
+  CHECK(noted(units::preflight(scene::load_scene(scene_path("erosion_onset.toml"), {"grains.viscous_cap=0.4"}))) == 1);
+  CHECK(noted(units::preflight(scene::load_scene(scene_path("erosion_onset.toml"), {"grains.viscous_cap=0.25"}))) == 0);
+  // no flow, no note (the jitter's cost there is the deposition's, which has its own key)
+  CHECK(noted(units::preflight(scene::load_scene(scene_path("free_jet_ci.toml")))) == 0);
+}
