@@ -21,6 +21,8 @@
 // 3 (instability), are kept; every other case goes on from its last checkpoint
 // (cases/<id>/checkpoints/latest.jeck, `run --restart`, log appended) or, without one or when
 // `run` refuses it (exit 2), is (re)run from a clean folder.
+// Part of a study: --only KEY=V1,V2 runs the matching cases only; the others keep their ids and
+// wait for a later sweep in the same folder (SweepOptions::only).
 // Cost of the driver itself: one fork/exec per case and a CSV rewrite per finished case
 // (microseconds against runs of seconds to hours).
 #include <sys/types.h>
