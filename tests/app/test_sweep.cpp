@@ -763,8 +763,10 @@ TEST_CASE("the same study under mpirun -n 2 gives the same results.csv as locall
 // column but the wall time (same binary, same scene, same seed, 1 thread per case: the
 // determinism standard). Minutes each; the figures the README reports come from these studies.
 // with_mpi = false runs the local half only (the critical-velocity study: its mpirun half would
-// add ~2 min to CI for a check quick_onset already makes with the same code path).
-static void quick_study_both_ways(const std::string& name, bool with_mpi = true) {
+// add ~2 min to CI for a check quick_onset already makes with the same code path); `only` runs
+// part of the study (`sweep --only`), `rows` cases of it.
+static void quick_study_both_ways(const std::string& name, bool with_mpi = true,
+                                  const std::vector<std::string>& only = {}, std::size_t rows = 8) {
   if (!binary_supports("run")) {
     WARN("skipped: " JE_BINARY " has no working 'run' subcommand");
     return;
@@ -779,9 +781,10 @@ static void quick_study_both_ways(const std::string& name, bool with_mpi = true)
   o.jobs = 2;
   o.exe = JE_BINARY;
   o.quiet = true;
+  o.only = only;
   CHECK(sweep_main(o) == 0);
   CsvTable local = CsvTable::read((d / "local/results.csv").string());
-  REQUIRE(local.rows() == 8);
+  REQUIRE(local.rows() == rows);
   for (auto& r : local.cells()) CHECK(cell(local, r, "status") == "ok");
   CHECK(fs::exists(d / "local/summary.csv"));
   if (!with_mpi) return;
@@ -805,6 +808,9 @@ TEST_CASE("quick_onset study: --jobs 2 and mpirun -n 2 give the same results.csv
   quick_study_both_ways("quick_onset");
 }
 
-TEST_CASE("quick_critical_velocity study: every case finishes with --jobs 2", "[integration][studies]") {
-  quick_study_both_ways("quick_critical_velocity", /*with_mpi=*/false);
+// Seed 1 only (4 of the 8 cases, the 2 sizes x 2 viscosities): the seed-2 half runs the same code
+// on other beds and cost ~90 s of the CI budget (the whole study took 185 s of a 246 s Release
+// ctest); the README's figures of this study come from whole runs of it (`jeterosion sweep`).
+TEST_CASE("quick_critical_velocity study, seed 1: every case finishes with --jobs 2", "[integration][studies]") {
+  quick_study_both_ways("quick_critical_velocity", /*with_mpi=*/false, {"scene.seed=1"}, 4);
 }
