@@ -118,6 +118,10 @@ int main(int argc, char** argv) {
   s->add_option("--only", sw.only,
                 "run only the cases with these values of a grid key: KEY=V1,V2,... (repeatable; every one must "
                 "hold); the others stay for a later sweep in the same --out");
+  bool no_shared_beds = false;
+  s->add_flag("--no-shared-beds", no_shared_beds,
+              "every case deposits its own generated bed (default: cases that would deposit the same bed read one "
+              "deposited once into OUT/beds/)");
   s->add_flag("--quiet", sw.quiet, "no per-case lines (finished cases, status of the running ones)");
   s->add_flag("--status", sw.status,
               "print where the study in --out stands (each case: finished, its progress, or not started) and run "
@@ -159,6 +163,7 @@ int main(int argc, char** argv) {
     if (*mv) return je::app::movie_main(mov);
     if (*s) {
       if (sw.exe.empty()) sw.exe = "/proc/self/exe";
+      sw.share_beds = !no_shared_beds;
       return je::app::sweep_main(sw);
     }
     if (*t) return je::app::tradeoff_main(tr);

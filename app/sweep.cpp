@@ -1,6 +1,7 @@
 // `jeterosion sweep`: study file -> cases -> child processes -> results.csv -> summary + plots.
 // The parts: study.cpp (study file, cases), sweep_runner.cpp (child processes, scheduler, a
-// case's results), sweep_output.cpp (output folder, results store, summary), sweep_mpi.cpp.
+// case's results), sweep_output.cpp (output folder, results store, summary), sweep_mpi.cpp,
+// sweep_beds.cpp (beds several cases share, deposited once).
 #include <unistd.h>
 
 #include <chrono>
@@ -94,10 +95,29 @@ int sweep_main(const SweepOptions& opt) {
       std::printf("jeterosion sweep: --only leaves %zu unfinished case(s) for later\n", left_out);
   }
 
-  // Round-robin over ranks: the same pending list on every rank, no dispatcher round trips.
+  // Shared beds (sweep_beds.cpp): the cases that would deposit the same bed read one deposited
+  // once. Every rank plans alike from the same pending list (the same scene files).
+  BedPlan beds;
+  if (opt.share_beds) {
+    int plan_fail = 0;
+    try {
+      beds = plan_shared_beds(study, cases, pending, out, opt.threads_per_case);
+    } catch (const InputError& e) {  // the study loader has parsed every case's scene already
+      if (root) std::fprintf(stderr, "%s: %s: %s\n", e.where.c_str(), e.key.c_str(), e.what());
+      plan_fail = 2;
+    }
+    if (int f = mpi.max_all(plan_fail)) return f;
+    if (root && !opt.quiet && !beds.groups.empty()) {
+      std::size_t n = 0;
+      for (auto& g : beds.groups) n += g.cases.size();
+      std::printf("jeterosion sweep: %zu generated bed(s) shared by %zu case(s), deposited once each into %s/beds "
+                  "(--no-shared-beds: each case deposits its own)\n", beds.groups.size(), n, out.c_str());
+    }
+  }
+  // Dealt over ranks: the same pending list on every rank, no dispatcher round trips; a shared
+  // bed's cases on one rank, every other case round-robin.
   std::vector<const Case*> mine;
-  for (std::size_t k = 0; k < pending.size(); ++k)
-    if (int(k % std::size_t(mpi.size)) == mpi.rank) mine.push_back(&cases[std::size_t(pending[k])]);
+  for (const int k : deal_to_rank(pending, beds, mpi.rank, mpi.size)) mine.push_back(&cases[std::size_t(k)]);
 
   bool complete = true;
   try {
@@ -108,14 +128,14 @@ int sweep_main(const SweepOptions& opt) {
         if (workers_left > 0) workers_left -= mpi.receive(add, &complete);
       };
       complete = runner.run(mine, [&](const Case& c, std::vector<std::string> row) { add(c.index, std::move(row)); },
-                            pump) && complete;
+                            pump, &beds) && complete;
       while (workers_left > 0) {
         pump();
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
       }
     } else {
       const bool ok = runner.run(mine, [&](const Case& c, std::vector<std::string> row) { mpi.send_row(c.index, row); },
-                                 nullptr);
+                                 nullptr, &beds);
       mpi.send_done(ok);
       return 0;
     }

@@ -23,6 +23,8 @@
 // `run` refuses it (exit 2), is (re)run from a clean folder.
 // Part of a study: --only KEY=V1,V2 runs the matching cases only; the others keep their ids and
 // wait for a later sweep in the same folder (SweepOptions::only).
+// Shared beds: cases that would generate the same bed read one deposited once into OUT/beds/
+// by a `jeterosion bed` child (sweep_beds.cpp, SweepOptions::share_beds).
 // Cost of the driver itself: one fork/exec per case and a CSV rewrite per finished case
 // (microseconds against runs of seconds to hours).
 #include <sys/types.h>
@@ -52,13 +54,18 @@ struct SweepOptions {
   // results.csv, summary and plots are those of the full grid; the cases left out are run by a
   // later sweep without --only (or with other values) in the same --out.
   std::vector<std::string> only;
+  // Cases that would deposit the same generated bed (same seed, size and deposition law) read
+  // one deposited once into OUT/beds/ by a `jeterosion bed` child (same bits as depositing it
+  // in each case); false (--no-shared-beds): every case deposits its own, as before.
+  bool share_beds = true;
 };
 
 // Runs the whole study. Exit codes: 0 every case ok, 1 some case failed (recorded in
 // results.csv with its exit code), 2 bad study input or out_dir in use (nothing written),
 // 130 interrupted (finished cases are kept; run again to resume).
 // Under `mpirun -n N` (detected from OMPI_COMM_WORLD_SIZE before MPI_Init, builds with
-// JE_HAVE_MPI only) cases are dealt round-robin to the ranks; rank 0 writes every file.
+// JE_HAVE_MPI only) cases are dealt round-robin to the ranks (a shared bed's cases to one rank);
+// rank 0 writes every file.
 int sweep_main(const SweepOptions& opt);
 
 

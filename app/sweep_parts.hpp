@@ -24,6 +24,29 @@ struct SignalGuard {
 };
 bool stop_requested();
 
+// [SECTION] Shared beds (sweep_beds.cpp)
+// One generated bed that several pending cases would deposit alike (same dem::BedSpec, same
+// threads): deposited once by `jeterosion bed` into `file`, then read by each of `cases` through
+// `set_key` (grains.bed for moving grains, obstacles.bed for a fixed bed).
+struct BedGroup {
+  std::string key;                     // the BedSpec in full precision (equal keys, equal beds)
+  std::string name;                    // bed_seed1_D2mm_<hash>: file stem, log name
+  std::string file;                    // absolute: OUT/beds/NAME.txt (written whole, then renamed)
+  std::string set_key;                 // "grains.bed" or "obstacles.bed"
+  std::vector<std::string> overrides;  // the first case's overrides: the `bed` child's --set
+  std::vector<int> cases;              // case indices, in case order
+};
+struct BedPlan {
+  std::vector<BedGroup> groups;
+  std::map<int, int> group_of;  // case index -> group, for the cases that share a bed
+};
+// Groups the pending cases by the bed they would generate; beds of one pending case are not shared.
+// Throws je::InputError (a case's scene; the study loader has parsed each already).
+BedPlan plan_shared_beds(const Study& study, const std::vector<Case>& cases, const std::vector<int>& pending,
+                         const std::string& out, int threads);
+// This rank's cases: a shared bed's cases stay on one rank, other cases are dealt round-robin.
+std::vector<int> deal_to_rank(const std::vector<int>& pending, const BedPlan& plan, int rank, int size);
+
 // [SECTION] Case runner (sweep_runner.cpp)
 struct Runner {
   const Study& study;
@@ -37,8 +60,11 @@ struct Runner {
   std::vector<std::string> make_row(const Case& c, int exit_code, double wall_s) const;
   // Runs `cases` with at most opt.jobs children at once; `done(case, row)` on each finish;
   // `poll()` between checks (MPI message pump on rank 0). Returns false if interrupted.
+  // `beds` (may be null): the shared beds of these cases; each is deposited (a `bed` child,
+  // counted against --jobs) before the first of its cases starts, unless OUT/beds has it from an
+  // earlier sweep; a case whose bed failed deposits its own (and fails or not as it would alone).
   bool run(const std::vector<const Case*>& cases, const std::function<void(const Case&, std::vector<std::string>)>& done,
-           const std::function<void()>& poll);
+           const std::function<void()>& poll, const BedPlan* beds = nullptr);
 };
 
 // [SECTION] Output folder, rank 0 (sweep_output.cpp)

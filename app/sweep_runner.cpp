@@ -265,35 +265,146 @@ std::vector<std::string> Runner::make_row(const Case& c, int exit_code, double w
   return row;
 }
 
+namespace {
+// The last "bed deposition:" progress line of a bed child's log ("" if none yet).
+std::string last_bed_progress(const std::string& log) {
+  std::FILE* f = std::fopen(log.c_str(), "rb");
+  if (!f) return "";
+  std::string text;
+  if (std::fseek(f, 0, SEEK_END) == 0) {
+    const long n = std::ftell(f);
+    const long from = n > 4096 ? n - 4096 : 0;
+    std::fseek(f, from, SEEK_SET);
+    text.resize(std::size_t(n - from));
+    text.resize(std::fread(text.data(), 1, text.size(), f));
+  }
+  std::fclose(f);
+  const std::size_t at = text.rfind("bed deposition:");
+  if (at == std::string::npos) return "";
+  const std::size_t eol = text.find('\n', at);
+  return text.substr(at, eol == std::string::npos ? std::string::npos : eol - at);
+}
+
+// A finished shared bed: one row of OUT/beds/beds.csv (appended; the header once).
+void record_bed(const std::string& out, const BedGroup& g, int exit_code, double wall_s,
+                const std::vector<const Case*>& cases) {
+  const std::string path = out + "/beds/beds.csv";
+  std::error_code ec;
+  const bool fresh = !fs::exists(path, ec);
+  std::FILE* f = std::fopen(path.c_str(), "a");
+  if (!f) return;
+  if (fresh) std::fprintf(f, "bed,exit_code,wall_time_s,cases,file\n");
+  std::string ids;
+  for (const Case* c : cases)
+    for (const int k : g.cases)
+      if (c->index == k) ids += (ids.empty() ? "" : " ") + c->id;
+  std::fprintf(f, "%s,%d,%.3f,%s,%s\n", g.name.c_str(), exit_code, wall_s, ids.c_str(), g.file.c_str());
+  std::fclose(f);
+}
+}  // namespace
+
 bool Runner::run(const std::vector<const Case*>& cases,
                  const std::function<void(const Case&, std::vector<std::string>)>& done,
-                 const std::function<void()>& poll) {
-  struct Running { pid_t pid; const Case* c; std::chrono::steady_clock::time_point t0; bool resumed; };
+                 const std::function<void()>& poll, const BedPlan* beds) {
+  // bed >= 0 with c == nullptr: the `bed` child depositing that shared bed
+  struct Running { pid_t pid; const Case* c; int bed; std::chrono::steady_clock::time_point t0; bool resumed; };
   std::vector<Running> running;
   std::vector<const Case*> clean;  // resumes refused (checkpoint of another scene, damaged): rerun from scratch
-  std::size_t next = 0;
   bool forwarded = false;
   const std::size_t jobs = std::size_t(std::max(1, opt.jobs));
   auto last_status = std::chrono::steady_clock::now();
-  while (((next < cases.size() || !clean.empty()) && !stop_requested()) || !running.empty()) {
-    while (!stop_requested() && running.size() < jobs && (!clean.empty() || next < cases.size())) {
-      const bool retry = !clean.empty();
-      const Case& c = retry ? *clean.back() : *cases[next++];
-      if (retry) clean.pop_back();
-      // A case killed mid-run (Ctrl-C, a node lost, a session's end) goes on from its last
-      // checkpoint (`run --restart`, the same bits as a run never stopped: tests/app); a case
-      // without one, or whose checkpoint `run` refuses, is redone from a clean folder.
-      const std::string ck = case_dir(c) + "/checkpoints/latest.jeck";
-      std::error_code ec;
-      const bool resume = !retry && fs::is_regular_file(ck, ec);
-      if (!resume) fs::remove_all(case_dir(c), ec);
-      std::vector<std::string> args = {"run", study.base_scene, "--out", case_dir(c)};
-      for (auto& o : case_overrides(study, c)) { args.push_back("--set"); args.push_back(o); }
-      args.insert(args.end(), {"--threads", std::to_string(opt.threads_per_case), "--quiet"});
-      if (resume) args.insert(args.end(), {"--restart", ck});
-      else args.push_back("--force");
-      running.push_back({spawn(exe, args, env, out + "/logs/" + c.id + ".log", resume), &c,
-                         std::chrono::steady_clock::now(), resume});
+
+  // The work list: each shared bed just before the first of its cases. An item starts when a
+  // job is free and, for a case, its bed is ready (or failed): the earliest startable item
+  // first, so a job waiting on a deposition takes the next bed or a case without one instead.
+  enum BedState { kNotStarted, kDepositing, kReady, kFailed };
+  const std::size_t n_beds = beds ? beds->groups.size() : 0;
+  std::vector<BedState> bed_state(n_beds, kNotStarted);
+  auto group_of = [&](const Case& c) {
+    if (!beds) return -1;
+    const auto it = beds->group_of.find(c.index);
+    return it == beds->group_of.end() ? -1 : it->second;
+  };
+  struct Item { const Case* c; int bed; };
+  std::vector<Item> items;
+  {
+    std::vector<char> listed(n_beds, 0);
+    for (const Case* c : cases) {
+      const int g = group_of(*c);
+      if (g >= 0 && !listed[std::size_t(g)]) {
+        listed[std::size_t(g)] = 1;
+        items.push_back({nullptr, g});
+      }
+      items.push_back({c, g});
+    }
+  }
+  std::vector<char> taken(items.size(), 0);
+  std::size_t untaken = items.size();
+  if (n_beds) {
+    std::error_code ec;
+    fs::create_directories(out + "/beds", ec);
+  }
+
+  auto start_case = [&](const Case& c, bool retry) {
+    // A case killed mid-run (Ctrl-C, a node lost, a session's end) goes on from its last
+    // checkpoint (`run --restart`, the same bits as a run never stopped: tests/app); a case
+    // without one, or whose checkpoint `run` refuses, is redone from a clean folder.
+    const std::string ck = case_dir(c) + "/checkpoints/latest.jeck";
+    std::error_code ec;
+    const bool resume = !retry && fs::is_regular_file(ck, ec);
+    if (!resume) fs::remove_all(case_dir(c), ec);
+    std::vector<std::string> args = {"run", study.base_scene, "--out", case_dir(c)};
+    for (auto& o : case_overrides(study, c)) { args.push_back("--set"); args.push_back(o); }
+    const int g = group_of(c);
+    if (g >= 0 && bed_state[std::size_t(g)] == kReady) {  // last --set wins over the study's "grains.bed" = ""
+      const BedGroup& b = beds->groups[std::size_t(g)];
+      args.push_back("--set");
+      args.push_back(b.set_key + (b.file.find('\'') == std::string::npos ? "='" + b.file + "'" : "=" + b.file));
+    }
+    args.insert(args.end(), {"--threads", std::to_string(opt.threads_per_case), "--quiet"});
+    if (resume) args.insert(args.end(), {"--restart", ck});
+    else args.push_back("--force");
+    running.push_back({spawn(exe, args, env, out + "/logs/" + c.id + ".log", resume), &c, -1,
+                       std::chrono::steady_clock::now(), resume});
+  };
+  auto start_bed = [&](int g) {  // false: nothing to run (OUT/beds has it from an earlier sweep)
+    const BedGroup& b = beds->groups[std::size_t(g)];
+    std::error_code ec;
+    if (fs::is_regular_file(b.file, ec)) {
+      bed_state[std::size_t(g)] = kReady;
+      return false;
+    }
+    std::vector<std::string> args = {"bed", study.base_scene, "--out", b.file + ".part", "--force"};
+    for (auto& o : b.overrides) { args.push_back("--set"); args.push_back(o); }
+    args.insert(args.end(), {"--threads", std::to_string(opt.threads_per_case)});
+    bed_state[std::size_t(g)] = kDepositing;
+    running.push_back({spawn(exe, args, env, out + "/logs/" + b.name + ".log", false), nullptr, g,
+                       std::chrono::steady_clock::now(), false});
+    if (!opt.quiet)
+      std::printf("jeterosion sweep: depositing shared bed %s once for %zu case(s)\n", b.name.c_str(), b.cases.size());
+    return true;
+  };
+
+  while (((untaken > 0 || !clean.empty()) && !stop_requested()) || !running.empty()) {
+    while (!stop_requested() && running.size() < jobs && (!clean.empty() || untaken > 0)) {
+      if (!clean.empty()) {
+        const Case* c = clean.back();
+        clean.pop_back();
+        start_case(*c, true);
+        continue;
+      }
+      std::size_t i = 0;
+      for (; i < items.size(); ++i) {
+        if (taken[i]) continue;
+        if (!items[i].c) break;  // a bed can always start
+        const int g = items[i].bed;
+        if (g < 0 || bed_state[std::size_t(g)] == kReady || bed_state[std::size_t(g)] == kFailed) break;
+      }
+      if (i == items.size()) break;  // every open case waits on a deposition that is running
+      taken[i] = 1;
+      --untaken;
+      if (!items[i].c) start_bed(items[i].bed);
+      else start_case(*items[i].c, false);
     }
     if (stop_requested() && !forwarded) {  // Ctrl-C reaches the children through the terminal; kill -INT does not
       for (auto& r : running) kill(r.pid, SIGINT);
@@ -306,12 +417,33 @@ bool Runner::run(const std::vector<const Case*>& cases,
       if (p == running[i].pid) {
         int code = WIFEXITED(st) ? WEXITSTATUS(st) : WIFSIGNALED(st) ? 128 + WTERMSIG(st) : 1;
         double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - running[i].t0).count();
-        const Case& c = *running[i].c;
-        const bool resumed = running[i].resumed;
+        const Running r = running[i];
         running.erase(running.begin() + long(i));
         reaped = true;
+        if (!r.c) {  // a shared bed
+          const BedGroup& b = beds->groups[std::size_t(r.bed)];
+          if (stop_requested() && code != 0) {  // interrupted: deposited again on restart
+            bed_state[std::size_t(r.bed)] = kNotStarted;
+            continue;
+          }
+          std::error_code ec;
+          if (code == 0) {
+            for (const char* ext : {"", ".surface.csv", ".elevation.csv"})
+              fs::rename(b.file + ".part" + ext, b.file + ext, ec);
+            if (!fs::is_regular_file(b.file, ec)) code = 1;
+          }
+          bed_state[std::size_t(r.bed)] = code == 0 ? kReady : kFailed;
+          record_bed(out, b, code, wall, cases);
+          if (code == 0 && !opt.quiet)
+            std::printf("jeterosion sweep: shared bed %s deposited in %.0f s -> %s\n", b.name.c_str(), wall, b.file.c_str());
+          if (code != 0)
+            std::fprintf(stderr, "jeterosion sweep: shared bed %s failed (exit %d, log %s/logs/%s.log): its %zu case(s) "
+                         "deposit their own\n", b.name.c_str(), code, out.c_str(), b.name.c_str(), b.cases.size());
+          continue;
+        }
+        const Case& c = *r.c;
         if (stop_requested() && code != 0) continue;  // interrupted: not a result; resumed on restart
-        if (resumed && code == kBadInput) {  // the checkpoint was refused: the case starts again
+        if (r.resumed && code == kBadInput) {  // the checkpoint was refused: the case starts again
           clean.push_back(&c);
           continue;
         }
@@ -326,8 +458,14 @@ bool Runner::run(const std::vector<const Case*>& cases,
         std::chrono::duration<double>(now - last_status).count() >= opt.progress_every) {
       last_status = now;
       for (const auto& r : running) {
-        const std::string line =
-            progress_line(r.c->id, case_dir(*r.c), std::chrono::duration<double>(now - r.t0).count());
+        const double wall = std::chrono::duration<double>(now - r.t0).count();
+        if (!r.c) {
+          const BedGroup& b = beds->groups[std::size_t(r.bed)];
+          const std::string line = last_bed_progress(out + "/logs/" + b.name + ".log");
+          std::printf("  shared bed %s: %s (%.0f s wall)\n", b.name.c_str(), line.empty() ? "starting" : line.c_str(), wall);
+          continue;
+        }
+        const std::string line = progress_line(r.c->id, case_dir(*r.c), wall);
         if (!line.empty()) std::printf("  %s%s\n", line.c_str(), r.resumed ? " (resumed from its checkpoint)" : "");
       }
       std::fflush(stdout);

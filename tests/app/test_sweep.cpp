@@ -646,6 +646,92 @@ std::vector<std::vector<std::string>> strip_wall_time(const CsvTable& t) {
   return rows;
 }
 
+// Shared beds: the four cases of a 2 restitutions x 2 seeds study on the generated small bed
+// (restitution is not an input of the deposition, dem::BedSpec) need two beds, each deposited
+// once by a `bed` child into OUT/beds; every case reads its seed's bed. Reference: the same study
+// with --no-shared-beds, where each case deposits its own: results.csv the same in every column
+// but the wall times (bed_io writes positions in %.17g, so the cases start from the same bits).
+TEST_CASE("sweep deposits a bed shared by cases once, and their rows equal those of cases that deposit their own",
+          "[integration]") {
+  if (!binary_supports("run") || !binary_supports("bed")) {
+    WARN("skipped: " JE_BINARY " has no working 'run' or 'bed' subcommand");
+    return;
+  }
+  fs::path d = fresh_dir("shared_beds");
+  write(d / "study.toml", "[study]\nname = \"sb\"\nbase = \"" + std::string(JE_SOURCE_DIR) +
+                              "/assets/scenes/bed_small.toml\"\nmetric = \"grains.max_speed_m_per_s\"\n\n[grid]\n"
+                              "\"scene.seed\" = [1, 2]\n\"grains.restitution\" = [0.3, 0.6]\n\n[set]\n"
+                              "\"scene.duration\" = 0.03\n");
+  SweepOptions o;
+  o.study_file = (d / "study.toml").string();
+  o.out_dir = (d / "shared").string();
+  o.jobs = 2;
+  o.exe = JE_BINARY;
+  o.quiet = true;
+  REQUIRE(sweep_main(o) == 0);
+  SweepOptions own = o;
+  own.out_dir = (d / "own").string();
+  own.share_beds = false;
+  REQUIRE(sweep_main(own) == 0);
+
+  const CsvTable a = CsvTable::read((d / "shared/results.csv").string());
+  const CsvTable b = CsvTable::read((d / "own/results.csv").string());
+  REQUIRE(a.rows() == 4);
+  CHECK(a.columns() == b.columns());
+  CHECK(strip_wall_time(a) == strip_wall_time(b));
+  for (auto& r : a.cells()) CHECK(cell(a, r, "grains.max_speed_m_per_s") != "nan");
+
+  // two beds, one row each in beds.csv (exit 0, the two cases of its seed), no part files left
+  std::vector<std::string> beds;
+  for (auto& e : fs::directory_iterator(d / "shared/beds"))
+    if (e.path().extension() == ".txt") beds.push_back(e.path().filename().string());
+  std::sort(beds.begin(), beds.end());
+  REQUIRE(beds.size() == 2);
+  CHECK(beds[0].rfind("bed_seed1_D3mm_", 0) == 0);
+  CHECK(beds[1].rfind("bed_seed2_D3mm_", 0) == 0);
+  const CsvTable idx = CsvTable::read((d / "shared/beds/beds.csv").string());
+  REQUIRE(idx.rows() == 2);
+  for (auto& r : idx.cells()) {
+    CHECK(cell(idx, r, "exit_code") == "0");
+    const std::string cs = cell(idx, r, "cases");
+    CHECK(std::count(cs.begin(), cs.end(), ' ') == 1);  // two case ids
+  }
+  // each case ran on its seed's bed file (its resolved scene names it); without sharing on none
+  for (auto& r : a.cells()) {
+    const std::string id = r[0];
+    INFO(id);
+    const std::string seed = cell(a, r, "scene.seed");
+    const std::string sc = slurp(d / "shared/cases" / id / "scene.toml");
+    CHECK(sc.find("/beds/bed_seed" + seed + "_D3mm_") != std::string::npos);
+    CHECK(slurp(d / "own/cases" / id / "scene.toml").find("/beds/") == std::string::npos);
+    // full precision (results.csv keeps 9 digits): summary.json's scalars, bit for bit
+    const auto js = je::io::read_json((d / "shared/cases" / id / "summary.json").string());
+    const auto jo = je::io::read_json((d / "own/cases" / id / "summary.json").string());
+    CHECK(js.at("scalars").dump() == jo.at("scalars").dump());
+    CHECK(js.at("timing").at("steps") == jo.at("timing").at("steps"));
+  }
+  CHECK_FALSE(fs::exists(d / "own/beds"));
+
+  // A later sweep in the same folder, the two seed-1 cases removed (rows and folders), reuses
+  // the seed-1 bed already in OUT/beds: no new deposition, the same rows.
+  {
+    CsvTable t(a.columns());
+    for (auto& r : a.cells()) {
+      if (cell(a, r, "scene.seed") == "1") fs::remove_all(d / "shared/cases" / r[0]);
+      else t.text_row(r);
+    }
+    REQUIRE(t.rows() == 2);
+    t.save((d / "shared/results.csv").string());
+  }
+  REQUIRE(sweep_main(o) == 0);
+  CHECK(CsvTable::read((d / "shared/beds/beds.csv").string()).rows() == 2);
+  for (auto& r : a.cells())
+    if (cell(a, r, "scene.seed") == "1")
+      CHECK(slurp(d / "shared/cases" / r[0] / "scene.toml").find("/beds/bed_seed1_D3mm_") != std::string::npos);
+  CHECK(strip_wall_time(CsvTable::read((d / "shared/results.csv").string())) == strip_wall_time(b));
+  fs::remove_all(d);
+}
+
 TEST_CASE("a case interrupted mid-run goes on from its checkpoint: the row of a straight run", "[integration]") {
   if (!binary_supports("run")) {
     WARN("skipped: " JE_BINARY " has no working 'run' subcommand yet");
