@@ -19,9 +19,14 @@ std::string resolve(const scene::SceneSpec& s, const std::string& file) {
 }
 
 void check_inside(const scene::SceneSpec& s, const DiskSet& d, const std::string& where, const char* key) {
-  // A settled bed presses into its walls by the contact overlap (a few % of R): allowed up to 10 %.
+  // A settled bed presses into its walls by the contact overlap: allowed up to half a radius (the
+  // disk's centre stays at least R/2 inside). Measured, deepest grain into a wall over R: the
+  // shipped 3 mm paper bed 0.089, the Table-1 1 mm beds (~80 grain layers on the floor, soft
+  // kn of Table 1) of seeds 2 and 3 0.117 and 0.090, so the 10 % allowed before refused a bed that
+  // `jeterosion bed` had just deposited. What this check is for, a bed file made for another box,
+  // puts grains many radii out.
   for (std::size_t i = 0; i < d.size(); ++i) {
-    const double tol = 0.1 * d.r[i];
+    const double tol = 0.5 * d.r[i];
     if (d.x[i] - d.r[i] < -tol || d.x[i] + d.r[i] > s.lx + tol || d.y[i] - d.r[i] < -tol ||
         d.y[i] + d.r[i] > s.ly + tol)
       throw InputError(where, key, "disk " + std::to_string(i) + " at (" + std::to_string(d.x[i]) + ", " +

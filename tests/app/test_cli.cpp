@@ -74,6 +74,33 @@ TEST_CASE("bad input exits 2 with one precise message and writes nothing", "[int
   CHECK(run("check /nonexistent/scene.toml", &err) == 2);
 }
 
+// A bed file's grains may press into the walls by the contact overlap of a settled bed (the
+// deepest Table-1 1 mm bed: 11.7 % of R into the floor, as `jeterosion bed` deposits it), but a
+// grain more than R/2 outside the box is a bed made for another domain: refused, exit 2, naming
+// the file and grains.bed.
+TEST_CASE("a bed file grain pressed into the floor by 12 % of R runs; one R/2 outside is refused", "[integration]") {
+  const std::string dir = tmpdir("bedwall");
+  fs::create_directories(dir);
+  auto bed = [&](const std::string& name, double y) {
+    const std::string p = dir + "/" + name;
+    std::ofstream f(p);
+    f << "# jeterosion bed v1\n# units: SI (m)\n# seed: 1\n# mean_diameter_m: 0.003\n# polydispersity: 1\n"
+         "# width_m: 0.05\n# density_kg_m3: 2230\n# count: 2\n# columns: id x_m y_m r_m\n"
+      << "0 0.01 " << y << " 0.0015\n1 0.03 0.0015 0.0015\n";
+    return p;
+  };
+  std::string err;
+  const std::string base = "run " + kScenes + "bed_small.toml --set scene.duration=0.001 --no-checkpoints --out ";
+  CHECK(run(base + dir + "/in --set grains.bed=" + bed("pressed.bed", 0.0015 * 0.88), &err) == 0);
+  INFO(err);
+  CHECK(run(base + dir + "/out --set grains.bed=" + bed("outside.bed", 0.0015 * 0.45), &err) == 2);
+  CHECK(err.find("outside.bed") != std::string::npos);
+  CHECK(err.find("grains.bed") != std::string::npos);
+  CHECK(err.find("lies outside the domain") != std::string::npos);
+  CHECK_FALSE(fs::exists(dir + "/out/summary.json"));
+  fs::remove_all(dir);
+}
+
 TEST_CASE("check prints tau = 0.565 and 2 sub-cycles for the paper's Table 1 values", "[integration]") {
   std::string err;
   CHECK(run("check " + kScenes + "erosion_onset_paper.toml", &err) == 0);
