@@ -2,10 +2,10 @@
 // width, height and deposition law: every field of the dem::BedSpec their scene gives) get it
 // deposited once, by one `jeterosion bed` child, into OUT/beds/, and read it as a bed file.
 // Why: in the paper studies the grid crosses each bed with two viscosities, and a 1 mm bed's
-// deposition (~22,000 grains, ~30 min of 2 cores) costs 4x the run it prepares; sharing halves
-// the deposition cost of such a study. A bed file holds the positions in %.17g (bed_io.cpp), so
-// a case reading it starts from the same bits as a case that deposits it (tested: results.csv
-// the same with and without sharing).
+// deposition (~22,000 grains, 800-870 s on one core) costs ~1.8x the onset run it prepares
+// (~470 s); sharing pays it once per bed instead of once per case. A bed file holds the
+// positions in %.17g (bed_io.cpp), so a case reading it starts from the same bits as a case that
+// deposits it (tested: summary scalars and step counts the same with and without sharing).
 // Cost: one scene parse per pending case at the start (the study loader already parses each).
 #include <cinttypes>
 #include <cstdio>
