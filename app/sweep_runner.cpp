@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -179,6 +180,22 @@ std::vector<std::string> study_status(const Study& s, const std::vector<Case>& c
                                                   : "no sweep running (the same command without --status resumes)");
   lines.push_back(head);
   for (auto& b : body) lines.push_back(b);
+  // Shared beds (sweep_beds.cpp): deposited (OUT/beds/*.txt, times in beds.csv) or started (a
+  // .part file: depositing now if a sweep is running, else redone by the next sweep).
+  if (fs::is_directory(out + "/beds", ec)) {
+    std::vector<std::string> done, part;
+    for (auto& e : fs::directory_iterator(out + "/beds", ec)) {
+      const std::string n = e.path().filename().string();
+      if (n.size() > 4 && n.compare(n.size() - 4, 4, ".txt") == 0) done.push_back(n.substr(0, n.size() - 4));
+      if (n.size() > 9 && n.compare(n.size() - 9, 9, ".txt.part") == 0) part.push_back(n.substr(0, n.size() - 9));
+    }
+    std::sort(done.begin(), done.end());
+    std::sort(part.begin(), part.end());
+    std::string l = "  shared beds in " + out + "/beds: " + std::to_string(done.size()) + " deposited";
+    for (auto& n : done) l += (&n == &done.front() ? " (" : ", ") + n + (&n == &done.back() ? ")" : "");
+    if (!part.empty()) l += "; " + std::to_string(part.size()) + (busy ? " depositing now" : " started, not finished");
+    lines.push_back(l);
+  }
   return lines;
 }
 

@@ -711,6 +711,12 @@ TEST_CASE("sweep deposits a bed shared by cases once, and their rows equal those
     CHECK(js.at("timing").at("steps") == jo.at("timing").at("steps"));
   }
   CHECK_FALSE(fs::exists(d / "own/beds"));
+  {  // --status names them
+    Study st = load_study(o.study_file);
+    const auto lines = study_status(st, expand_cases(st), o.out_dir);
+    REQUIRE_FALSE(lines.empty());
+    CHECK_THAT(lines.back(), Catch::Contains("2 deposited (bed_seed1_D3mm_"));
+  }
 
   // A later sweep in the same folder, the two seed-1 cases removed (rows and folders), reuses
   // the seed-1 bed already in OUT/beds: no new deposition, the same rows.
