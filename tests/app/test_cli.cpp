@@ -78,7 +78,7 @@ TEST_CASE("bad input exits 2 with one precise message and writes nothing", "[int
 // deepest Table-1 1 mm bed: 11.7 % of R into the floor, as `jeterosion bed` deposits it), but a
 // grain more than R/2 outside the box is a bed made for another domain: refused, exit 2, naming
 // the file and grains.bed.
-TEST_CASE("a bed file grain pressed into the floor by 12 % of R runs; one R/2 outside is refused", "[integration]") {
+TEST_CASE("a bed file grain pressed into the floor by 12 % of R runs, one R/2 outside is refused", "[integration]") {
   const std::string dir = tmpdir("bedwall");
   fs::create_directories(dir);
   auto bed = [&](const std::string& name, double y) {
