@@ -45,40 +45,43 @@ std::uint64_t fnv1a(const std::string& s) {
 
 BedPlan plan_shared_beds(const Study& study, const std::vector<Case>& cases, const std::vector<int>& pending,
                          const std::string& out, int threads) {
-  BedPlan plan;
-  std::map<std::string, int> by_key;
-  std::vector<BedGroup> all;
-  for (const int k : pending) {
-    const Case& c = cases[std::size_t(k)];
-    const auto ov = case_overrides(study, c);
-    const scene::SceneSpec spec = scene::load_scene(study.base_scene, ov);
+  // Every case of the study is keyed, not only the pending ones: a bed that two cases of the
+  // study read is shared even when --only runs one of them now (the other finds it in OUT/beds).
+  struct Need { std::string key; bool moving; std::uint64_t seed; double diameter; };
+  std::vector<Need> need(cases.size());
+  std::vector<char> generates(cases.size(), 0);
+  std::map<std::string, int> users;
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const scene::SceneSpec spec = scene::load_scene(study.base_scene, case_overrides(study, cases[k]));
     const bool moving = spec.has(scene::Effect::Grains);
-    const bool generates = spec.grains.mean_diameter > 0 && spec.grains.bed_height > 0 &&
-                           (moving ? spec.grains.bed_file.empty() : spec.obstacle_bed.empty());
-    if (!generates) continue;
+    if (!(spec.grains.mean_diameter > 0 && spec.grains.bed_height > 0 &&
+          (moving ? spec.grains.bed_file.empty() : spec.obstacle_bed.empty())))
+      continue;
     const dem::BedSpec b = sim::bed_spec_of(spec);
-    const std::string key = bed_key(b, threads);
-    auto [it, fresh] = by_key.emplace(key, int(all.size()));
+    need[k] = {bed_key(b, threads), moving, std::uint64_t(b.seed), b.mean_diameter};
+    generates[k] = 1;
+    ++users[need[k].key];
+  }
+  BedPlan plan;
+  std::map<std::string, int> group_of_key;
+  for (const int k : pending) {
+    const std::size_t i = std::size_t(k);
+    if (!generates[i] || users[need[i].key] < 2) continue;  // a bed of one case: it deposits its own, as before
+    auto [it, fresh] = group_of_key.emplace(need[i].key, int(plan.groups.size()));
     if (fresh) {
       BedGroup g;
-      g.key = key;
+      g.key = need[i].key;
       char name[160];
-      std::snprintf(name, sizeof name, "bed_seed%" PRIu64 "_D%.4gmm_%016" PRIx64, std::uint64_t(b.seed),
-                    b.mean_diameter * 1e3, fnv1a(key));
+      std::snprintf(name, sizeof name, "bed_seed%" PRIu64 "_D%.4gmm_%016" PRIx64, need[i].seed, need[i].diameter * 1e3,
+                    fnv1a(g.key));
       g.name = name;
       g.file = fs::absolute(fs::path(out) / "beds" / (g.name + ".txt")).lexically_normal().string();
-      g.set_key = moving ? "grains.bed" : "obstacles.bed";
-      g.overrides = ov;
-      all.push_back(std::move(g));
+      g.set_key = need[i].moving ? "grains.bed" : "obstacles.bed";
+      g.overrides = case_overrides(study, cases[i]);
+      plan.groups.push_back(std::move(g));
     }
-    all[std::size_t(it->second)].cases.push_back(k);
-  }
-  // Only beds two or more pending cases read are shared; a lone case deposits its own, as before.
-  for (auto& g : all) {
-    if (g.cases.size() < 2) continue;
-    const int gi = int(plan.groups.size());
-    for (const int k : g.cases) plan.group_of[k] = gi;
-    plan.groups.push_back(std::move(g));
+    plan.groups[std::size_t(it->second)].cases.push_back(k);
+    plan.group_of[k] = it->second;
   }
   return plan;
 }

@@ -40,7 +40,8 @@ struct BedPlan {
   std::vector<BedGroup> groups;
   std::map<int, int> group_of;  // case index -> group, for the cases that share a bed
 };
-// Groups the pending cases by the bed they would generate; beds of one pending case are not shared.
+// Groups the pending cases by the bed they would generate; a bed is shared when two or more cases
+// of the whole study read it (so one run now under --only leaves it for the others' later sweep).
 // Throws je::InputError (a case's scene; the study loader has parsed each already).
 BedPlan plan_shared_beds(const Study& study, const std::vector<Case>& cases, const std::vector<int>& pending,
                          const std::string& out, int threads);

@@ -731,10 +731,21 @@ TEST_CASE("sweep deposits a bed shared by cases once, and their rows equal those
   }
   REQUIRE(sweep_main(o) == 0);
   CHECK(CsvTable::read((d / "shared/beds/beds.csv").string()).rows() == 2);
+  CHECK(strip_wall_time(CsvTable::read((d / "shared/results.csv").string())) == strip_wall_time(b));
+  // --only one restitution: one case per bed now, but the study has two per bed, so the beds go
+  // to OUT/beds all the same, and the sweep of the rest reuses them.
+  SweepOptions part = o;
+  part.out_dir = (d / "part").string();
+  part.only = {"grains.restitution=0.3"};
+  REQUIRE(sweep_main(part) == 0);
+  CHECK(CsvTable::read((d / "part/beds/beds.csv").string()).rows() == 2);
+  part.only.clear();
+  REQUIRE(sweep_main(part) == 0);
+  CHECK(CsvTable::read((d / "part/beds/beds.csv").string()).rows() == 2);
+  CHECK(strip_wall_time(CsvTable::read((d / "part/results.csv").string())) == strip_wall_time(b));
   for (auto& r : a.cells())
     if (cell(a, r, "scene.seed") == "1")
       CHECK(slurp(d / "shared/cases" / r[0] / "scene.toml").find("/beds/bed_seed1_D3mm_") != std::string::npos);
-  CHECK(strip_wall_time(CsvTable::read((d / "shared/results.csv").string())) == strip_wall_time(b));
   fs::remove_all(d);
 }
 
