@@ -2,6 +2,10 @@
 
 #include "sim/core/core.hpp"
 
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
+
 namespace je::coupling {
 
 using lbm::kCx;
@@ -118,13 +122,40 @@ void fill_grains(lbm::Lattice<T>& lat, const Grid& g, const std::vector<std::vec
   long off[lbm::kQ];
   for (int q = 0; q < lbm::kQ; ++q) off[q] = g.offset(q);
   const long nb = long(gl.size());
-#pragma omp parallel for schedule(dynamic, 16) if (n_links > 4096)
-  for (long b = 0; b < nb; ++b) {
+  // Threads: one contiguous range of grains each, cut at equal link counts. Measured against
+  // schedule(dynamic, 16) (the release before) on the paper bed, 2 threads, `bench --only
+  // coupled`, alternated: 1.19-1.27 vs 1.46-1.47 ms a step; round-robin single grains
+  // (static, 1) 1.38-1.40. Hypothesis, not separated: dynamic hands out 156 chunks a step through
+  // a shared counter, and neighbouring chunks on the two threads write ghost slots in the same
+  // lines; contiguous halves meet at one seam. Each grain is still summed by one thread in link
+  // order, so the forces are the same bits for any thread count.
+#pragma omp parallel if (n_links > 4096)
+  {
+    long b0 = 0, b1 = nb;
+#if defined(_OPENMP)
+    {
+      const std::size_t nt = std::size_t(omp_get_num_threads()), it = std::size_t(omp_get_thread_num());
+      const std::size_t lo = n_links * it / nt, hi = n_links * (it + 1) / nt;
+      std::size_t acc = 0;
+      b0 = b1 = nb;
+      for (long b = 0; b < nb; ++b) {  // first grain with acc >= lo, first with acc >= hi
+        if (acc >= lo && b0 == nb) b0 = b;
+        if (acc >= hi) {
+          b1 = b;
+          break;
+        }
+        acc += gl[std::size_t(b)].size();
+      }
+      if (it + 1 == nt) b1 = nb;
+      if (b0 > b1) b0 = b1;
+    }
+#endif
+  for (long b = b0; b < b1; ++b) {
     const double X = m.x[b], Y = m.y[b], U = m.ux[b], V = m.uy[b], W = m.omega[b];
     WenExchange ex_b;  // moving grains: always the local reference density (link.hpp)
     const GrainLink* L = gl[b].data();
     const std::size_t n = gl[b].size();
-    if (b + kAhead < nb) {  // prefetch (see above)
+    if (b + kAhead < b1) {  // prefetch (see above)
       for (const GrainLink& l : gl[b + kAhead]) {
         __builtin_prefetch(src[l.q] + l.cell, 0);
         __builtin_prefetch(src[l.q2] + l.cell2, 0);
@@ -159,6 +190,7 @@ void fill_grains(lbm::Lattice<T>& lat, const Grid& g, const std::vector<std::vec
       ex_b.add(q, fi, double(tv), rx, ry, uwx, uwy, true);
     }
     ex_b.store(out, b, true);
+  }
   }
 }
 
