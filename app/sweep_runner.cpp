@@ -479,7 +479,8 @@ bool Runner::run(const std::vector<const Case*>& cases,
         if (!r.c) {
           const BedGroup& b = beds->groups[std::size_t(r.bed)];
           const std::string line = last_bed_progress(out + "/logs/" + b.name + ".log");
-          std::printf("  shared bed %s: %s (%.0f s wall)\n", b.name.c_str(), line.empty() ? "starting" : line.c_str(), wall);
+          if (line.empty()) std::printf("  shared bed %s: starting, %.0f s wall\n", b.name.c_str(), wall);
+          else std::printf("  shared bed %s: %s\n", b.name.c_str(), line.c_str());  // the line has its wall time
           continue;
         }
         const std::string line = progress_line(r.c->id, case_dir(*r.c), wall);
