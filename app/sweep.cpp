@@ -109,7 +109,7 @@ int sweep_main(const SweepOptions& opt) {
     if (int f = mpi.max_all(plan_fail)) return f;
     if (root && !opt.quiet && !beds.groups.empty()) {
       std::size_t n = 0;
-      for (auto& g : beds.groups) n += g.cases.size();
+      for (auto& g : beds.groups) n += g.case_ids.size();
       std::printf("jeterosion sweep: %zu generated bed(s) shared by %zu case(s), deposited once each into %s/beds "
                   "(--no-shared-beds: each case deposits its own)\n", beds.groups.size(), n, out.c_str());
     }

@@ -47,26 +47,22 @@ BedPlan plan_shared_beds(const Study& study, const std::vector<Case>& cases, con
                          const std::string& out, int threads) {
   // Every case of the study is keyed, not only the pending ones: a bed that two cases of the
   // study read is shared even when --only runs one of them now (the other finds it in OUT/beds).
-  struct Need { std::string key; bool moving; std::uint64_t seed; double diameter; };
+  struct Need { std::string key, set_key; std::uint64_t seed; double diameter; };
   std::vector<Need> need(cases.size());
-  std::vector<char> generates(cases.size(), 0);
   std::map<std::string, int> users;
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const scene::SceneSpec spec = scene::load_scene(study.base_scene, case_overrides(study, cases[k]));
-    const bool moving = spec.has(scene::Effect::Grains);
-    if (!(spec.grains.mean_diameter > 0 && spec.grains.bed_height > 0 &&
-          (moving ? spec.grains.bed_file.empty() : spec.obstacle_bed.empty())))
-      continue;
+    const std::string set_key = sim::generated_bed_key(spec);
+    if (set_key.empty()) continue;
     const dem::BedSpec b = sim::bed_spec_of(spec);
-    need[k] = {bed_key(b, threads), moving, std::uint64_t(b.seed), b.mean_diameter};
-    generates[k] = 1;
+    need[k] = {bed_key(b, threads), set_key, std::uint64_t(b.seed), b.mean_diameter};
     ++users[need[k].key];
   }
   BedPlan plan;
   std::map<std::string, int> group_of_key;
   for (const int k : pending) {
     const std::size_t i = std::size_t(k);
-    if (!generates[i] || users[need[i].key] < 2) continue;  // a bed of one case: it deposits its own, as before
+    if (need[i].key.empty() || users[need[i].key] < 2) continue;  // a bed of one case: it deposits its own, as before
     auto [it, fresh] = group_of_key.emplace(need[i].key, int(plan.groups.size()));
     if (fresh) {
       BedGroup g;
@@ -76,11 +72,11 @@ BedPlan plan_shared_beds(const Study& study, const std::vector<Case>& cases, con
                     fnv1a(g.key));
       g.name = name;
       g.file = fs::absolute(fs::path(out) / "beds" / (g.name + ".txt")).lexically_normal().string();
-      g.set_key = need[i].moving ? "grains.bed" : "obstacles.bed";
+      g.set_key = need[i].set_key;
       g.overrides = case_overrides(study, cases[i]);
       plan.groups.push_back(std::move(g));
     }
-    plan.groups[std::size_t(it->second)].cases.push_back(k);
+    plan.groups[std::size_t(it->second)].case_ids.push_back(cases[i].id);
     plan.group_of[k] = it->second;
   }
   return plan;

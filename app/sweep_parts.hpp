@@ -26,7 +26,7 @@ bool stop_requested();
 
 // [SECTION] Shared beds (sweep_beds.cpp)
 // One generated bed that several pending cases would deposit alike (same dem::BedSpec, same
-// threads): deposited once by `jeterosion bed` into `file`, then read by each of `cases` through
+// threads): deposited once by `jeterosion bed` into `file`, then read by each of its cases through
 // `set_key` (grains.bed for moving grains, obstacles.bed for a fixed bed).
 struct BedGroup {
   std::string key;                     // the BedSpec in full precision (equal keys, equal beds)
@@ -34,7 +34,7 @@ struct BedGroup {
   std::string file;                    // absolute: OUT/beds/NAME.txt (written whole, then renamed)
   std::string set_key;                 // "grains.bed" or "obstacles.bed"
   std::vector<std::string> overrides;  // the first case's overrides: the `bed` child's --set
-  std::vector<int> cases;              // case indices, in case order
+  std::vector<std::string> case_ids;   // the pending cases that read it, in case order
 };
 struct BedPlan {
   std::vector<BedGroup> groups;

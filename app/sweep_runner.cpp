@@ -283,40 +283,35 @@ std::vector<std::string> Runner::make_row(const Case& c, int exit_code, double w
 }
 
 namespace {
-// The last "bed deposition:" progress line of a bed child's log ("" if none yet).
+// The last "bed deposition:" progress line of a bed child's log ("" if none yet; the log holds
+// a line every 10 s of the deposition, so reading it whole is cheap).
 std::string last_bed_progress(const std::string& log) {
-  std::FILE* f = std::fopen(log.c_str(), "rb");
-  if (!f) return "";
   std::string text;
-  if (std::fseek(f, 0, SEEK_END) == 0) {
-    const long n = std::ftell(f);
-    const long from = n > 4096 ? n - 4096 : 0;
-    std::fseek(f, from, SEEK_SET);
-    text.resize(std::size_t(n - from));
-    text.resize(std::fread(text.data(), 1, text.size(), f));
+  try {
+    text = io::read_file(log);
+  } catch (const std::exception&) {
+    return "";
   }
-  std::fclose(f);
   const std::size_t at = text.rfind("bed deposition:");
   if (at == std::string::npos) return "";
-  const std::size_t eol = text.find('\n', at);
-  return text.substr(at, eol == std::string::npos ? std::string::npos : eol - at);
+  return text.substr(at, text.find('\n', at) - at);
 }
 
-// A finished shared bed: one row of OUT/beds/beds.csv (appended; the header once).
-void record_bed(const std::string& out, const BedGroup& g, int exit_code, double wall_s,
-                const std::vector<const Case*>& cases) {
+// A finished shared bed: one more row of OUT/beds/beds.csv.
+void record_bed(const std::string& out, const BedGroup& g, int exit_code, double wall_s) {
   const std::string path = out + "/beds/beds.csv";
-  std::error_code ec;
-  const bool fresh = !fs::exists(path, ec);
-  std::FILE* f = std::fopen(path.c_str(), "a");
-  if (!f) return;
-  if (fresh) std::fprintf(f, "bed,exit_code,wall_time_s,cases,file\n");
+  CsvTable t = CsvTable::read(path);
+  if (t.columns().empty()) t = CsvTable({"bed", "exit_code", "wall_time_s", "cases", "file"});
   std::string ids;
-  for (const Case* c : cases)
-    for (const int k : g.cases)
-      if (c->index == k) ids += (ids.empty() ? "" : " ") + c->id;
-  std::fprintf(f, "%s,%d,%.3f,%s,%s\n", g.name.c_str(), exit_code, wall_s, ids.c_str(), g.file.c_str());
-  std::fclose(f);
+  for (const std::string& id : g.case_ids) ids += (ids.empty() ? "" : " ") + id;
+  char wall[32];
+  std::snprintf(wall, sizeof wall, "%.3f", wall_s);
+  t.text_row({g.name, std::to_string(exit_code), wall, ids, g.file});
+  try {
+    t.save(path);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "jeterosion sweep: warning: cannot write %s: %s\n", path.c_str(), e.what());
+  }
 }
 }  // namespace
 
@@ -384,12 +379,12 @@ bool Runner::run(const std::vector<const Case*>& cases,
     running.push_back({spawn(exe, args, env, out + "/logs/" + c.id + ".log", resume), &c, -1,
                        std::chrono::steady_clock::now(), resume});
   };
-  auto start_bed = [&](int g) {  // false: nothing to run (OUT/beds has it from an earlier sweep)
+  auto start_bed = [&](int g) {  // no child when OUT/beds has it from an earlier sweep
     const BedGroup& b = beds->groups[std::size_t(g)];
     std::error_code ec;
     if (fs::is_regular_file(b.file, ec)) {
       bed_state[std::size_t(g)] = kReady;
-      return false;
+      return;
     }
     std::vector<std::string> args = {"bed", study.base_scene, "--out", b.file + ".part", "--force"};
     for (auto& o : b.overrides) { args.push_back("--set"); args.push_back(o); }
@@ -398,8 +393,7 @@ bool Runner::run(const std::vector<const Case*>& cases,
     running.push_back({spawn(exe, args, env, out + "/logs/" + b.name + ".log", false), nullptr, g,
                        std::chrono::steady_clock::now(), false});
     if (!opt.quiet)
-      std::printf("jeterosion sweep: depositing shared bed %s once for %zu case(s)\n", b.name.c_str(), b.cases.size());
-    return true;
+      std::printf("jeterosion sweep: depositing shared bed %s once for %zu case(s)\n", b.name.c_str(), b.case_ids.size());
   };
 
   while (((untaken > 0 || !clean.empty()) && !stop_requested()) || !running.empty()) {
@@ -450,12 +444,12 @@ bool Runner::run(const std::vector<const Case*>& cases,
             if (!fs::is_regular_file(b.file, ec)) code = 1;
           }
           bed_state[std::size_t(r.bed)] = code == 0 ? kReady : kFailed;
-          record_bed(out, b, code, wall, cases);
+          record_bed(out, b, code, wall);
           if (code == 0 && !opt.quiet)
             std::printf("jeterosion sweep: shared bed %s deposited in %.0f s -> %s\n", b.name.c_str(), wall, b.file.c_str());
           if (code != 0)
             std::fprintf(stderr, "jeterosion sweep: shared bed %s failed (exit %d, log %s/logs/%s.log): its %zu case(s) "
-                         "deposit their own\n", b.name.c_str(), code, out.c_str(), b.name.c_str(), b.cases.size());
+                         "deposit their own\n", b.name.c_str(), code, out.c_str(), b.name.c_str(), b.case_ids.size());
           continue;
         }
         const Case& c = *r.c;

@@ -1,5 +1,8 @@
 #include "sim/coupling/wall_fill.hpp"
 
+#include <algorithm>
+#include <utility>
+
 #include "sim/core/core.hpp"
 
 #if defined(_OPENMP)
@@ -108,6 +111,25 @@ void fill(lbm::Lattice<T>& lat, const LinkSet& ls, const BodyMotion& m, BodyForc
   }
 }
 
+// Thread t of nt: the grains [b0, b1) whose links start at or after t/nt of n_links and before
+// (t+1)/nt of them; consecutive threads' ranges meet, the last one ends at the last grain. O(grains).
+std::pair<long, long> grain_range(const std::vector<std::vector<GrainLink>>& gl, std::size_t n_links, int t, int nt) {
+  const long nb = long(gl.size());
+  const std::size_t lo = n_links * std::size_t(t) / std::size_t(nt), hi = n_links * std::size_t(t + 1) / std::size_t(nt);
+  long b0 = nb, b1 = nb;
+  std::size_t acc = 0;
+  for (long b = 0; b < nb; ++b) {
+    if (acc >= lo && b0 == nb) b0 = b;
+    if (acc >= hi) {
+      b1 = b;
+      break;
+    }
+    acc += gl[std::size_t(b)].size();
+  }
+  if (t + 1 == nt) b1 = nb;
+  return {std::min(b0, b1), b1};
+}
+
 // Prefetch distance in grains (wall_fill.hpp: 1, 2 and 4 measured alike, 27 -> 10.5 ns/link).
 constexpr long kAhead = 2;
 // Over compiled grain links (wall_fill.hpp, pick_grain_fill). Kind::Simple ignores the kind.
@@ -121,76 +143,61 @@ void fill_grains(lbm::Lattice<T>& lat, const Grid& g, const std::vector<std::vec
   for (int q = 0; q < lbm::kQ; ++q) src[q] = lat.src(q);
   long off[lbm::kQ];
   for (int q = 0; q < lbm::kQ; ++q) off[q] = g.offset(q);
-  const long nb = long(gl.size());
-  // Threads: one contiguous range of grains each, cut at equal link counts. Measured against
-  // schedule(dynamic, 16) (the release before) on the paper bed, 2 threads, `bench --only
-  // coupled`, alternated: 1.19-1.27 vs 1.46-1.47 ms a step; round-robin single grains
+  // Threads: one contiguous range of grains each, cut at equal link counts (grain_range). Measured
+  // against schedule(dynamic, 16) (the release before) on the paper bed, 2 threads, `bench --only
+  // coupled`, alternated twice: 1.21 / 1.24 vs 1.71 / 1.53 ms a step; round-robin single grains
   // (static, 1) 1.38-1.40. Hypothesis, not separated: dynamic hands out 156 chunks a step through
   // a shared counter, and neighbouring chunks on the two threads write ghost slots in the same
-  // lines; contiguous halves meet at one seam. Each grain is still summed by one thread in link
+  // lines; contiguous ranges meet at one seam. Each grain is still summed by one thread in link
   // order, so the forces are the same bits for any thread count.
 #pragma omp parallel if (n_links > 4096)
   {
-    long b0 = 0, b1 = nb;
 #if defined(_OPENMP)
-    {
-      const std::size_t nt = std::size_t(omp_get_num_threads()), it = std::size_t(omp_get_thread_num());
-      const std::size_t lo = n_links * it / nt, hi = n_links * (it + 1) / nt;
-      std::size_t acc = 0;
-      b0 = b1 = nb;
-      for (long b = 0; b < nb; ++b) {  // first grain with acc >= lo, first with acc >= hi
-        if (acc >= lo && b0 == nb) b0 = b;
-        if (acc >= hi) {
-          b1 = b;
-          break;
-        }
-        acc += gl[std::size_t(b)].size();
-      }
-      if (it + 1 == nt) b1 = nb;
-      if (b0 > b1) b0 = b1;
-    }
+    const auto [b0, b1] = grain_range(gl, n_links, omp_get_thread_num(), omp_get_num_threads());
+#else
+    const long b0 = 0, b1 = long(gl.size());
 #endif
-  for (long b = b0; b < b1; ++b) {
-    const double X = m.x[b], Y = m.y[b], U = m.ux[b], V = m.uy[b], W = m.omega[b];
-    WenExchange ex_b;  // moving grains: always the local reference density (link.hpp)
-    const GrainLink* L = gl[b].data();
-    const std::size_t n = gl[b].size();
-    if (b + kAhead < b1) {  // prefetch (see above)
-      for (const GrainLink& l : gl[b + kAhead]) {
-        __builtin_prefetch(src[l.q] + l.cell, 0);
-        __builtin_prefetch(src[l.q2] + l.cell2, 0);
-        __builtin_prefetch(src[kOpp[l.q]] + l.cell + off[l.q], 1);
+    for (long b = b0; b < b1; ++b) {
+      const double X = m.x[b], Y = m.y[b], U = m.ux[b], V = m.uy[b], W = m.omega[b];
+      WenExchange ex_b;  // moving grains: always the local reference density (link.hpp)
+      const GrainLink* L = gl[b].data();
+      const std::size_t n = gl[b].size();
+      if (b + kAhead < b1) {  // prefetch (see above)
+        for (const GrainLink& l : gl[b + kAhead]) {
+          __builtin_prefetch(src[l.q] + l.cell, 0);
+          __builtin_prefetch(src[l.q2] + l.cell2, 0);
+          __builtin_prefetch(src[kOpp[l.q]] + l.cell + off[l.q], 1);
+        }
       }
-    }
-    for (std::size_t k = 0; k < n; ++k) {
-      const GrainLink& l = L[k];
-      const int q = l.q;
-      const double ex = kCx[q], ey = kCy[q], w6 = 6.0 * kW[q];
-      const double d = l.delta;
-      const double rx = g.image_dx(double(l.x) + 0.5 + d * ex - X);
-      const double ry = g.image_dy(double(l.y) + 0.5 + d * ey - Y);
-      const double uwx = U - W * ry, uwy = V + W * rx;
-      const double cu = ex * uwx + ey * uwy;
-      const double fi = src[q][l.cell];
-      double val;
-      if constexpr (K == Kind::Simple) {
-        val = fi - w6 * cu;
-      } else {
-        // Bouzidi 2001 (Eqs. 5a/5b) as bounce() above: g = a f*_q + b f2 - c (c_q.u_w)
-        const double f2 = src[l.q2][l.cell2];
-        const double d2 = 2.0 * d, inv = 1.0 / d2;
-        const bool k1 = l.kind == 1, k2 = l.kind == 2;
-        const double a = k1 ? inv : (k2 ? d2 : 1.0);
-        const double bb = k1 ? (d2 - 1.0) * inv : (k2 ? 1.0 - d2 : 0.0);
-        const double c = k1 ? w6 * inv : w6;
-        val = a * fi + bb * f2 - c * cu;
+      for (std::size_t k = 0; k < n; ++k) {
+        const GrainLink& l = L[k];
+        const int q = l.q;
+        const double ex = kCx[q], ey = kCy[q], w6 = 6.0 * kW[q];
+        const double d = l.delta;
+        const double rx = g.image_dx(double(l.x) + 0.5 + d * ex - X);
+        const double ry = g.image_dy(double(l.y) + 0.5 + d * ey - Y);
+        const double uwx = U - W * ry, uwy = V + W * rx;
+        const double cu = ex * uwx + ey * uwy;
+        const double fi = src[q][l.cell];
+        double val;
+        if constexpr (K == Kind::Simple) {
+          val = fi - w6 * cu;
+        } else {
+          // Bouzidi 2001 (Eqs. 5a/5b) as bounce() above: g = a f*_q + b f2 - c (c_q.u_w)
+          const double f2 = src[l.q2][l.cell2];
+          const double d2 = 2.0 * d, inv = 1.0 / d2;
+          const bool k1 = l.kind == 1, k2 = l.kind == 2;
+          const double a = k1 ? inv : (k2 ? d2 : 1.0);
+          const double bb = k1 ? (d2 - 1.0) * inv : (k2 ? 1.0 - d2 : 0.0);
+          const double c = k1 ? w6 * inv : w6;
+          val = a * fi + bb * f2 - c * cu;
+        }
+        const T tv = T(val);
+        src[kOpp[q]][l.cell + off[q]] = tv;
+        ex_b.add(q, fi, double(tv), rx, ry, uwx, uwy, true);
       }
-      const T tv = T(val);
-      src[kOpp[q]][l.cell + off[q]] = tv;
-      ex_b.add(q, fi, double(tv), rx, ry, uwx, uwy, true);
+      ex_b.store(out, b, true);
     }
-    ex_b.store(out, b, true);
-  }
   }
 }
 

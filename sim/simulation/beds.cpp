@@ -60,6 +60,12 @@ dem::Bed generate(const scene::SceneSpec& s, const dem::BedProgressFn& progress)
 }
 }  // namespace
 
+std::string generated_bed_key(const scene::SceneSpec& s) {
+  if (!(s.grains.mean_diameter > 0)) return "";
+  if (s.has(scene::Effect::Grains)) return s.grains.bed_file.empty() ? "grains.bed" : "";
+  return s.obstacle_bed.empty() ? "obstacles.bed" : "";
+}
+
 dem::BedSpec bed_spec_of(const scene::SceneSpec& s) {
   dem::BedSpec b;
   b.width = s.lx;
@@ -98,7 +104,7 @@ DiskSet load_fixed_disks(const scene::SceneSpec& s, const dem::BedProgressFn& pr
     where = resolve(s, s.obstacle_bed);
     bed = from_bed(dem::read_bed(where), hf);
     check_inside(s, bed, where, "obstacles.bed");
-  } else if (s.grains.mean_diameter > 0 && !s.has(scene::Effect::Grains)) {
+  } else if (generated_bed_key(s) == "obstacles.bed") {
     bed = from_bed(generate(s, progress), hf);
   }
   for (std::size_t i = 0; i < bed.size(); ++i) {
@@ -117,7 +123,7 @@ DiskSet load_grains(const scene::SceneSpec& s, const dem::BedProgressFn& progres
     std::string where = resolve(s, s.grains.bed_file);
     d = from_bed(dem::read_bed(where), hf);
     check_inside(s, d, where, "grains.bed");
-  } else if (s.grains.mean_diameter > 0) {
+  } else if (generated_bed_key(s) == "grains.bed") {
     d = from_bed(generate(s, progress), hf);
   }
   for (auto& g : s.grains.list) {

@@ -40,6 +40,10 @@ DiskSet load_grains(const scene::SceneSpec& s, const dem::BedProgressFn& progres
 // settling criterion): one definition for the runs and `jeterosion bed`, so a bed written by the
 // tool is the bed a run with grains.bed = "" deposits.
 dem::BedSpec bed_spec_of(const scene::SceneSpec& s);
+// The scene key through which a bed file replaces the bed the scene would generate ("grains.bed"
+// for moving grains, "obstacles.bed" for a fixed bed), or "" when it generates none (a bed file
+// given, or no grains.mean_diameter). load_grains / load_fixed_disks generate exactly then.
+std::string generated_bed_key(const scene::SceneSpec& s);
 
 struct FluidFields {  // SI, cell-centred, row-major j*nx+i, NaN in solid cells
   int nx = 0, ny = 0;
